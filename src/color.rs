@@ -1,0 +1,217 @@
+//! Linear RGB color: the per-wavelength quantities of the model, with λ sampled at three
+//! wavelengths.
+//!
+//! [`Rgb`] is deliberately not a `Vec3`: a color has no direction, and the operations it needs
+//! (component-wise product, scaling, the largest channel used by the ray tree's ε test) are
+//! different from a vector's.
+
+use core::ops::{Add, AddAssign, Div, Mul, MulAssign, Sub};
+
+/// A linear RGB triple: an intensity, a reflectance or a transmittance, per color channel.
+///
+/// Values are linear (not sRGB-encoded) and unbounded: intensities may exceed 1, coefficients
+/// and Fresnel factors lie in \[0, 1\]. Arithmetic is component-wise.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
+pub struct Rgb {
+    /// Red channel.
+    pub r: f32,
+    /// Green channel.
+    pub g: f32,
+    /// Blue channel.
+    pub b: f32,
+}
+
+impl Rgb {
+    /// Black (all channels 0).
+    pub const BLACK: Self = Self::splat(0.0);
+    /// White (all channels 1).
+    pub const WHITE: Self = Self::splat(1.0);
+
+    /// Returns the color with the given channels.
+    #[inline]
+    #[must_use]
+    pub const fn new(r: f32, g: f32, b: f32) -> Self {
+        Self { r, g, b }
+    }
+
+    /// Returns the gray color with every channel equal to `v`.
+    #[inline]
+    #[must_use]
+    pub const fn splat(v: f32) -> Self {
+        Self { r: v, g: v, b: v }
+    }
+
+    /// Returns the largest channel: the weight of a ray-tree branch for the ε test.
+    #[inline]
+    #[must_use]
+    pub fn max_channel(self) -> f32 {
+        self.r.max(self.g).max(self.b)
+    }
+
+    /// Returns the smallest channel.
+    #[inline]
+    #[must_use]
+    pub fn min_channel(self) -> f32 {
+        self.r.min(self.g).min(self.b)
+    }
+
+    /// Returns `true` when every channel is exactly zero.
+    #[inline]
+    #[must_use]
+    pub fn is_black(self) -> bool {
+        self.r == 0.0 && self.g == 0.0 && self.b == 0.0
+    }
+
+    /// Returns `true` when every channel is finite (neither NaN nor infinite).
+    #[inline]
+    #[must_use]
+    pub fn is_finite(self) -> bool {
+        self.r.is_finite() && self.g.is_finite() && self.b.is_finite()
+    }
+
+    /// Returns the color with `f` applied to each channel.
+    #[inline]
+    #[must_use]
+    pub fn map(self, mut f: impl FnMut(f32) -> f32) -> Self {
+        Self::new(f(self.r), f(self.g), f(self.b))
+    }
+
+    /// Returns the color with each channel clamped to \[`lo`, `hi`\]; NaN channels become `lo`.
+    #[inline]
+    #[must_use]
+    pub fn clamp(self, lo: f32, hi: f32) -> Self {
+        // `max` returns the non-NaN operand, so NaN maps to `lo`.
+        self.map(|c| c.max(lo).min(hi))
+    }
+
+    /// Returns `1 − self` per channel: the complement of a reflectance.
+    #[inline]
+    #[must_use]
+    pub fn complement(self) -> Self {
+        Self::new(1.0 - self.r, 1.0 - self.g, 1.0 - self.b)
+    }
+
+    /// Returns the channels as an array `[r, g, b]`.
+    #[inline]
+    #[must_use]
+    pub const fn to_array(self) -> [f32; 3] {
+        [self.r, self.g, self.b]
+    }
+
+    /// Returns the mean of the three channels.
+    #[inline]
+    #[must_use]
+    pub fn mean(self) -> f32 {
+        (self.r + self.g + self.b) * (1.0 / 3.0)
+    }
+}
+
+impl From<[f32; 3]> for Rgb {
+    #[inline]
+    fn from(a: [f32; 3]) -> Self {
+        Self::new(a[0], a[1], a[2])
+    }
+}
+
+impl Add for Rgb {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Self::new(self.r + o.r, self.g + o.g, self.b + o.b)
+    }
+}
+
+impl AddAssign for Rgb {
+    #[inline]
+    fn add_assign(&mut self, o: Self) {
+        *self = *self + o;
+    }
+}
+
+impl Sub for Rgb {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        Self::new(self.r - o.r, self.g - o.g, self.b - o.b)
+    }
+}
+
+impl Mul for Rgb {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        Self::new(self.r * o.r, self.g * o.g, self.b * o.b)
+    }
+}
+
+impl MulAssign for Rgb {
+    #[inline]
+    fn mul_assign(&mut self, o: Self) {
+        *self = *self * o;
+    }
+}
+
+impl Mul<f32> for Rgb {
+    type Output = Self;
+    #[inline]
+    fn mul(self, s: f32) -> Self {
+        Self::new(self.r * s, self.g * s, self.b * s)
+    }
+}
+
+impl Mul<Rgb> for f32 {
+    type Output = Rgb;
+    #[inline]
+    fn mul(self, c: Rgb) -> Rgb {
+        c * self
+    }
+}
+
+impl MulAssign<f32> for Rgb {
+    #[inline]
+    fn mul_assign(&mut self, s: f32) {
+        *self = *self * s;
+    }
+}
+
+impl Div<f32> for Rgb {
+    type Output = Self;
+    #[inline]
+    fn div(self, s: f32) -> Self {
+        Self::new(self.r / s, self.g / s, self.b / s)
+    }
+}
+
+impl core::iter::Sum for Rgb {
+    fn sum<I: Iterator<Item = Self>>(iter: I) -> Self {
+        iter.fold(Self::BLACK, |a, b| a + b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arithmetic_is_componentwise() {
+        let a = Rgb::new(1.0, 2.0, 3.0);
+        let b = Rgb::new(0.5, 0.25, 2.0);
+        assert_eq!(a * b, Rgb::new(0.5, 0.5, 6.0));
+        assert_eq!(a + b, Rgb::new(1.5, 2.25, 5.0));
+        assert_eq!(a - b, Rgb::new(0.5, 1.75, 1.0));
+        assert_eq!(2.0 * a, Rgb::new(2.0, 4.0, 6.0));
+        assert_eq!(a.max_channel(), 3.0);
+        assert_eq!(a.min_channel(), 1.0);
+        assert_eq!(
+            Rgb::new(0.25, 1.0, 0.0).complement(),
+            Rgb::new(0.75, 0.0, 1.0)
+        );
+    }
+
+    #[test]
+    fn clamp_maps_nan_to_lower_bound() {
+        let c = Rgb::new(f32::NAN, 2.0, -1.0).clamp(0.0, 1.0);
+        assert_eq!(c, Rgb::new(0.0, 1.0, 0.0));
+    }
+}

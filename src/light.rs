@@ -1,0 +1,158 @@
+//! Lights: colored point and directional sources, and what one of them delivers to a point.
+//!
+//! Hall's model has no distance falloff; a point light applies 1/r² only when it asks for it.
+//! The ambient term's color Ia is a plain [`Rgb`] passed to the shading functions.
+
+use crate::color::Rgb;
+use glam::Vec3;
+
+/// How a point light's intensity falls off with distance r.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Falloff {
+    /// No falloff: Hall's model.
+    #[default]
+    None,
+    /// Physical 1/r² falloff.
+    InverseSquare,
+}
+
+/// A light source of the model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Light {
+    /// A point light at `position` (scene units).
+    Point {
+        /// Where the light is.
+        position: Vec3,
+        /// Its color and intensity Il.
+        intensity: Rgb,
+        /// Distance falloff.
+        falloff: Falloff,
+    },
+    /// A light at infinity, in `direction`.
+    Directional {
+        /// Unit vector pointing *toward* the light (away from the lit surfaces), like L.
+        direction: Vec3,
+        /// Its color and intensity Il.
+        intensity: Rgb,
+    },
+}
+
+/// What one light delivers to a surface point: its direction and intensity there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightSample {
+    /// Unit vector from the surface point toward the light (L).
+    pub l: Vec3,
+    /// The distance to the light in scene units; infinity for a directional light.
+    pub distance: f32,
+    /// Il as it arrives: the light's intensity with its falloff and, once a caller has traced
+    /// the shadow ray, the shadow transmittance (visibility) applied.
+    pub intensity: Rgb,
+}
+
+impl Light {
+    /// Returns a point light without falloff (Hall's model).
+    #[must_use]
+    pub fn point(position: Vec3, intensity: Rgb) -> Self {
+        Light::Point {
+            position,
+            intensity,
+            falloff: Falloff::None,
+        }
+    }
+
+    /// Returns a directional light; `direction` points toward the light and is normalized here
+    /// (a zero or non-finite direction gives a light that delivers nothing).
+    #[must_use]
+    pub fn directional(direction: Vec3, intensity: Rgb) -> Self {
+        Light::Directional {
+            direction: direction.normalize_or_zero(),
+            intensity,
+        }
+    }
+
+    /// Returns the light's intensity Il (before falloff).
+    #[must_use]
+    pub fn intensity(&self) -> Rgb {
+        match *self {
+            Light::Point { intensity, .. } | Light::Directional { intensity, .. } => intensity,
+        }
+    }
+
+    /// Returns what the light delivers to point `p`, before shadowing.
+    ///
+    /// Returns `None` when the light cannot light `p`: a point light at `p` itself (no
+    /// direction), a zero or non-finite direction, or non-finite input.
+    #[must_use]
+    pub fn sample(&self, p: Vec3) -> Option<LightSample> {
+        match *self {
+            Light::Point {
+                position,
+                intensity,
+                falloff,
+            } => {
+                let d = position - p;
+                let r = d.length();
+                if !(r > 0.0 && r.is_finite()) {
+                    return None;
+                }
+                let l = d / r;
+                let intensity = match falloff {
+                    Falloff::None => intensity,
+                    Falloff::InverseSquare => intensity * (1.0 / (r * r)).min(f32::MAX),
+                };
+                Some(LightSample {
+                    l,
+                    distance: r,
+                    intensity,
+                })
+            }
+            Light::Directional {
+                direction,
+                intensity,
+            } => {
+                let l = direction.try_normalize()?;
+                if !p.is_finite() {
+                    return None;
+                }
+                Some(LightSample {
+                    l,
+                    distance: f32::INFINITY,
+                    intensity,
+                })
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn point_light_has_no_falloff_unless_asked() {
+        let l = Light::point(Vec3::new(0.0, 0.0, 10.0), Rgb::WHITE);
+        let s = l.sample(Vec3::ZERO).unwrap();
+        assert_eq!(s.intensity, Rgb::WHITE);
+        assert_eq!(s.distance, 10.0);
+        assert_eq!(s.l, Vec3::Z);
+        let l = Light::Point {
+            position: Vec3::new(0.0, 0.0, 10.0),
+            intensity: Rgb::WHITE,
+            falloff: Falloff::InverseSquare,
+        };
+        assert_eq!(l.sample(Vec3::ZERO).unwrap().intensity, Rgb::splat(0.01));
+        assert_eq!(l.sample(Vec3::new(0.0, 0.0, 10.0)), None);
+    }
+
+    #[test]
+    fn directional_light_is_at_infinity() {
+        let l = Light::directional(Vec3::new(0.0, 2.0, 0.0), Rgb::WHITE);
+        let s = l.sample(Vec3::splat(5.0)).unwrap();
+        assert_eq!(s.l, Vec3::Y);
+        assert_eq!(s.distance, f32::INFINITY);
+        assert_eq!(
+            Light::directional(Vec3::ZERO, Rgb::WHITE).sample(Vec3::ZERO),
+            None
+        );
+    }
+}

@@ -1,0 +1,400 @@
+//! Materials: plain data holding every coefficient of the Hall model, with presets.
+
+use crate::attenuation::Attenuation;
+use crate::color::Rgb;
+use crate::fresnel::Fresnel;
+use crate::optics::ior;
+
+/// The shape of the highlight from lights reflected by the surface.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SpecularLobe {
+    /// Hall's (and Blinn's) lobe (N·H)^n, with H the half vector. Never negative for lights on
+    /// the viewer's side.
+    #[default]
+    HalfVector,
+    /// Phong's lobe (R·V)^n, R the light's mirror direction, clamped at 0 (unclamped it goes
+    /// negative past 90° from the mirror direction).
+    Phong,
+}
+
+/// The shape of the highlight from lights seen through the surface.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TransmissionLobe {
+    /// Hall's lobe (−N·H')^n', with H' the transmission half vector. It peaks at 1 when the
+    /// light lies on the refracted view ray and vanishes when the light is too far off it; no
+    /// highlight at an index-matched interface.
+    #[default]
+    HalfVector,
+    /// The Phong-like lobe (T·L)^n', T the refracted view direction, clamped at 0. Well
+    /// conditioned wherever T exists, including at β = 1; zero under total internal reflection.
+    Phong,
+}
+
+/// Every coefficient of the Hall model for one surface.
+///
+/// The model, per channel, with j over the lights:
+///
+/// ```text
+/// I = ksr Σ Ilj Fsr (N·Hj)^n  + kst Σ Ilj Fst (−N·H'j)^n' + kdr Σ Ilj Fdr (N·Lj)
+///   + ksr Isr Fsr Tr^Dsr      + kst Ist Fst Tt^Dst        + kdr Ia Fdr
+/// ```
+///
+/// The material is plain data: set fields directly or start from a preset. The shading functions
+/// accept any values without producing NaN from finite input, but only materials that pass
+/// [`Material::validate`] have physical meaning (coefficients and colors in \[0, ∞), exponents
+/// ≥ 0, index positive and finite).
+///
+/// **Media.** `ior` is the index of the material's inside; `tt` attenuates segments travelling
+/// through its inside. `tr` attenuates segments reflected off its outside (Hall's per-surface Tr).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// ksr: specular reflection coefficient (highlights from lights and the mirror ray).
+    pub ksr: f32,
+    /// kst: specular transmission coefficient (transmitted highlights and the refracted ray).
+    pub kst: f32,
+    /// kdr: diffuse reflection coefficient (Lambertian light and ambient).
+    pub kdr: f32,
+    /// Fsr: the Fresnel reflectance choice.
+    pub fsr: Fresnel,
+    /// Fst: the Fresnel transmittance choice (1 − Fsr for the physical choices).
+    pub fst: Fresnel,
+    /// Fdr: the diffuse color (the lecture's Cd).
+    pub fdr: Rgb,
+    /// n: the exponent of the reflected highlight. 0 gives a flat lobe; `f32::INFINITY` a mirror
+    /// with no highlight from point lights.
+    pub n: f32,
+    /// n': the exponent of the transmitted highlight.
+    pub n_t: f32,
+    /// The refractive index of the material's inside.
+    pub ior: f32,
+    /// Tr: attenuation of reflected segments (applied over the reflected ray's length).
+    pub tr: Attenuation,
+    /// Tt: attenuation of segments inside the material (applied over the transmitted ray's
+    /// length).
+    pub tt: Attenuation,
+    /// The reflected highlight's lobe.
+    pub specular_lobe: SpecularLobe,
+    /// The transmitted highlight's lobe.
+    pub transmission_lobe: TransmissionLobe,
+}
+
+/// Why a [`Material`] failed [`Material::validate`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MaterialError {
+    /// A coefficient (ksr, kst, kdr) is negative, NaN or infinite.
+    Coefficient,
+    /// A color (Fdr, a constant Fresnel, F0, an attenuation) has a negative, NaN or infinite
+    /// channel.
+    Color,
+    /// An exponent is negative or NaN (infinity is allowed: a perfect mirror).
+    Exponent,
+    /// The refractive index, or a conductor's index, is not positive and finite (or its k is
+    /// negative).
+    Index,
+}
+
+impl core::fmt::Display for MaterialError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            MaterialError::Coefficient => "a coefficient is negative or not finite",
+            MaterialError::Color => "a color channel is negative or not finite",
+            MaterialError::Exponent => "an exponent is negative or NaN",
+            MaterialError::Index => "a refractive index is not positive and finite",
+        })
+    }
+}
+
+impl std::error::Error for MaterialError {}
+
+fn good_color(c: Rgb) -> bool {
+    c.is_finite() && c.min_channel() >= 0.0
+}
+
+impl Default for Material {
+    /// A white matte surface.
+    fn default() -> Self {
+        Self::matte(Rgb::WHITE)
+    }
+}
+
+impl Material {
+    /// A Lambertian surface of color `color`: kdr = 1 and nothing else.
+    #[must_use]
+    pub fn matte(color: Rgb) -> Self {
+        Self {
+            ksr: 0.0,
+            kst: 0.0,
+            kdr: 1.0,
+            fsr: Fresnel::Constant(Rgb::BLACK),
+            fst: Fresnel::Constant(Rgb::BLACK),
+            fdr: color,
+            n: 1.0,
+            n_t: 1.0,
+            ior: ior::GLASS,
+            tr: Attenuation::None,
+            tt: Attenuation::None,
+            specular_lobe: SpecularLobe::HalfVector,
+            transmission_lobe: TransmissionLobe::HalfVector,
+        }
+    }
+
+    /// A plastic: diffuse `color` under a white highlight (n = 80) and a faint white mirror
+    /// reflection, ksr = 0.25, kdr = 0.75.
+    ///
+    /// Fsr is the lecture's constant white, not a dielectric Fresnel: the model's lobe is not
+    /// normalized, so a physical F0 of 0.04 would make the highlight all but invisible.
+    #[must_use]
+    pub fn plastic(color: Rgb) -> Self {
+        Self {
+            ksr: 0.25,
+            kdr: 0.75,
+            fsr: Fresnel::Constant(Rgb::WHITE),
+            n: 80.0,
+            ior: 1.5,
+            ..Self::matte(color)
+        }
+    }
+
+    /// A perfect silver-white mirror: ksr = 1 with a constant white Fsr, a sharp highlight
+    /// (n = 400), no diffuse part.
+    #[must_use]
+    pub fn mirror() -> Self {
+        Self {
+            ksr: 1.0,
+            kdr: 0.0,
+            fsr: Fresnel::Constant(Rgb::splat(0.9)),
+            fdr: Rgb::BLACK,
+            n: 400.0,
+            ..Self::matte(Rgb::BLACK)
+        }
+    }
+
+    /// A polished metal with conductor Fresnel (complex index per channel), n = 200.
+    ///
+    /// Use [`Material::gold`] or [`Material::aluminium`] for measured values.
+    #[must_use]
+    pub fn metal(eta: Rgb, k: Rgb) -> Self {
+        Self {
+            fsr: Fresnel::Conductor { eta, k },
+            n: 200.0,
+            ..Self::mirror()
+        }
+    }
+
+    /// Gold (complex index at about 650, 550 and 450 nm).
+    #[must_use]
+    pub fn gold() -> Self {
+        Self::metal(Rgb::new(0.18, 0.42, 1.37), Rgb::new(3.42, 2.35, 1.77))
+    }
+
+    /// Aluminium (complex index at about 650, 550 and 450 nm).
+    #[must_use]
+    pub fn aluminium() -> Self {
+        Self::metal(Rgb::new(1.66, 0.96, 0.62), Rgb::new(8.06, 6.69, 5.30))
+    }
+
+    /// A clear dielectric of index `ior` with exact Fresnel, ksr = kst = 1, sharp highlights
+    /// (n = n' = 300), and interior attenuation `tt`.
+    #[must_use]
+    pub fn dielectric(ior: f32, tt: Attenuation) -> Self {
+        Self {
+            ksr: 1.0,
+            kst: 1.0,
+            kdr: 0.0,
+            fsr: Fresnel::Dielectric,
+            fst: Fresnel::Dielectric,
+            fdr: Rgb::BLACK,
+            n: 300.0,
+            n_t: 300.0,
+            ior,
+            tr: Attenuation::None,
+            tt,
+            specular_lobe: SpecularLobe::HalfVector,
+            transmission_lobe: TransmissionLobe::HalfVector,
+        }
+    }
+
+    /// Crown glass (index 1.52) with a faint green interior tint, as thick window glass has.
+    #[must_use]
+    pub fn glass() -> Self {
+        Self::dielectric(
+            ior::GLASS,
+            Attenuation::Exponential(Rgb::new(0.96, 0.99, 0.97)),
+        )
+    }
+
+    /// Water (index 1.33) with a faint blue-green interior absorption.
+    #[must_use]
+    pub fn water() -> Self {
+        Self::dielectric(
+            ior::WATER,
+            Attenuation::Exponential(Rgb::new(0.9, 0.97, 0.98)),
+        )
+    }
+
+    /// Diamond (index 2.417), clear.
+    #[must_use]
+    pub fn diamond() -> Self {
+        Self::dielectric(ior::DIAMOND, Attenuation::None)
+    }
+
+    /// The lecture's assignment form: kd + ks = 1 and
+    /// I = ks Σ IL Cs cos^n φ + kd Σ IL Cd cos θ + ks Ir Cs + kd Ia Cd,
+    /// with φ the angle between the light's mirror direction and V (Phong's lobe), θ the angle
+    /// between N and L, Cs the specular color (a constant Fresnel) and Cd the diffuse color.
+    ///
+    /// `kd` is clamped to \[0, 1\] (NaN becomes 0) and ks = 1 − kd. The surface does not
+    /// transmit.
+    #[must_use]
+    pub fn assignment(kd: f32, cs: Rgb, cd: Rgb, n: f32) -> Self {
+        let kd = kd.max(0.0).min(1.0);
+        Self {
+            ksr: 1.0 - kd,
+            kst: 0.0,
+            kdr: kd,
+            fsr: Fresnel::Constant(cs),
+            fst: Fresnel::Constant(Rgb::BLACK),
+            fdr: cd,
+            n,
+            n_t: 1.0,
+            ior: ior::GLASS,
+            tr: Attenuation::None,
+            tt: Attenuation::None,
+            specular_lobe: SpecularLobe::Phong,
+            transmission_lobe: TransmissionLobe::HalfVector,
+        }
+    }
+
+    /// Returns `true` when the material can transmit light (kst > 0 and Fst not a constant
+    /// black). A material that cannot transmit spawns no transmitted ray and evaluates no
+    /// transmission term.
+    #[inline]
+    #[must_use]
+    pub fn transmits(&self) -> bool {
+        self.kst > 0.0 && !self.fst.is_zero()
+    }
+
+    /// Returns `true` when the material has a specular reflection (ksr > 0 and Fsr not a
+    /// constant black).
+    #[inline]
+    #[must_use]
+    pub fn reflects(&self) -> bool {
+        self.ksr > 0.0 && !self.fsr.is_zero()
+    }
+
+    /// Returns `true` when the material has a diffuse part (kdr > 0 and Fdr not black).
+    #[inline]
+    #[must_use]
+    pub fn diffuse(&self) -> bool {
+        self.kdr > 0.0 && !self.fdr.is_black()
+    }
+
+    /// Checks that the material has physical meaning.
+    ///
+    /// # Errors
+    /// The first problem found, as a [`MaterialError`].
+    pub fn validate(&self) -> Result<(), MaterialError> {
+        for k in [self.ksr, self.kst, self.kdr] {
+            if !(k >= 0.0 && k.is_finite()) {
+                return Err(MaterialError::Coefficient);
+            }
+        }
+        for n in [self.n, self.n_t] {
+            if !(n >= 0.0) {
+                return Err(MaterialError::Exponent);
+            }
+        }
+        if !crate::optics::valid_index(self.ior) {
+            return Err(MaterialError::Index);
+        }
+        if !good_color(self.fdr) {
+            return Err(MaterialError::Color);
+        }
+        for f in [self.fsr, self.fst] {
+            match f {
+                Fresnel::Constant(c) | Fresnel::SchlickF0(c) if !good_color(c) => {
+                    return Err(MaterialError::Color);
+                }
+                Fresnel::Conductor { eta, k } => {
+                    let eta_ok = eta.is_finite() && eta.min_channel() > 0.0;
+                    if !eta_ok || !good_color(k) {
+                        return Err(MaterialError::Index);
+                    }
+                }
+                _ => {}
+            }
+        }
+        for a in [self.tr, self.tt] {
+            match a {
+                Attenuation::Exponential(c) | Attenuation::Glassner(c) if !good_color(c) => {
+                    return Err(MaterialError::Color);
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_validate() {
+        for m in [
+            Material::matte(Rgb::new(0.8, 0.2, 0.1)),
+            Material::plastic(Rgb::new(0.1, 0.2, 0.8)),
+            Material::mirror(),
+            Material::gold(),
+            Material::aluminium(),
+            Material::glass(),
+            Material::water(),
+            Material::diamond(),
+            Material::assignment(0.6, Rgb::WHITE, Rgb::new(1.0, 0.0, 0.0), 20.0),
+        ] {
+            assert_eq!(m.validate(), Ok(()), "{m:?}");
+            assert!(m.kdr + m.ksr <= 1.0 && m.kst <= 1.0);
+        }
+        assert!(Material::glass().transmits());
+        assert!(!Material::mirror().transmits());
+        assert!(!Material::matte(Rgb::WHITE).reflects());
+    }
+
+    #[test]
+    fn validate_rejects_nonsense() {
+        let m = Material {
+            ksr: f32::NAN,
+            ..Material::default()
+        };
+        assert_eq!(m.validate(), Err(MaterialError::Coefficient));
+        let m = Material {
+            n: -1.0,
+            ..Material::default()
+        };
+        assert_eq!(m.validate(), Err(MaterialError::Exponent));
+        let m = Material {
+            n: f32::INFINITY,
+            ..Material::default()
+        };
+        assert_eq!(m.validate(), Ok(()));
+        let m = Material {
+            ior: 0.0,
+            ..Material::default()
+        };
+        assert_eq!(m.validate(), Err(MaterialError::Index));
+        let m = Material {
+            fdr: Rgb::new(0.0, -1.0, 0.0),
+            ..Material::default()
+        };
+        assert_eq!(m.validate(), Err(MaterialError::Color));
+    }
+
+    #[test]
+    fn assignment_form_keeps_kd_plus_ks_one() {
+        let m = Material::assignment(0.25, Rgb::WHITE, Rgb::WHITE, 10.0);
+        assert_eq!(m.kdr + m.ksr, 1.0);
+        let m = Material::assignment(f32::NAN, Rgb::WHITE, Rgb::WHITE, 10.0);
+        assert_eq!((m.kdr, m.ksr), (0.0, 1.0));
+    }
+}

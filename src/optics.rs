@@ -1,0 +1,265 @@
+//! Vector helpers of the model: the half vector H, the mirror direction R, Snell transmission T,
+//! the transmission half vector H', and the lecture's table of refractive indices.
+//!
+//! **Convention.** Every direction points *away* from the surface point: `n` is the unit normal,
+//! `v` points to the viewer (the negated incoming ray direction), `l` points to the light. This is
+//! the lecture's convention and pbrt's (`wo`, `wi`). glam's [`Vec3::reflect`] and
+//! [`Vec3::refract`] follow GLSL instead (the incident vector points *toward* the surface, and
+//! `refract` returns zero on total internal reflection); the tests tie the two together.
+//!
+//! Functions take unit vectors where they say so; they do not renormalize (that would hide bugs
+//! and cost time on the hot path). Finite input never produces NaN or infinity. Where a result
+//! does not exist (total internal reflection, an index-matched interface, a degenerate sum), the
+//! function returns `None` rather than a vector that would poison later arithmetic.
+
+use glam::Vec3;
+
+/// Refractive indices from the lecture's table (at about 589 nm and 20 °C; all are standard
+/// published values).
+pub mod ior {
+    /// Vacuum, 1 by definition.
+    pub const VACUUM: f32 = 1.0;
+    /// Air at 0 °C and 1 atm.
+    pub const AIR: f32 = 1.00029;
+    /// Water at about 20 °C.
+    pub const WATER: f32 = 1.33;
+    /// Crown (plate) glass.
+    pub const GLASS: f32 = 1.52;
+    /// Rock salt (NaCl).
+    pub const SALT: f32 = 1.54;
+    /// Sapphire (ordinary ray; it is birefringent).
+    pub const SAPPHIRE: f32 = 1.77;
+    /// Diamond.
+    pub const DIAMOND: f32 = 2.417;
+}
+
+/// Relative index tolerance below which an interface counts as index-matched for the
+/// transmission half vector: `|η_l/η_v − 1| < INDEX_MATCH_TOLERANCE` gives no transmitted
+/// highlight.
+///
+/// Near the peak of the transmitted lobe H' is the normalized sum of two nearly opposite
+/// vectors whose length is about `|β − 1|`, so its direction carries an error of about one ulp
+/// (6e-8) over `|β − 1|`. At this tolerance that is at most about 6e-4 radians, small against
+/// any lobe a material can hold in f32. Below it, the physics says the same: with `β → 1` the
+/// light can deviate from the view ray by at most `acos(1/β) → 0`, so the highlight collapses to
+/// a point and then vanishes.
+pub const INDEX_MATCH_TOLERANCE: f32 = 1e-4;
+
+/// Returns the half vector H = (L + V)/|L + V| (Blinn's halfway vector).
+///
+/// `v` points to the viewer and `l` to the light; both should be unit length (otherwise the
+/// result is biased toward the longer one, though still unit). Returns the zero vector when
+/// `l = −v` (no half vector exists), when the sum underflows, or when either input holds NaN or
+/// infinity.
+#[inline]
+#[must_use]
+pub fn half_vector(v: Vec3, l: Vec3) -> Vec3 {
+    (v + l).normalize_or_zero()
+}
+
+/// Returns the mirror direction R = 2(N·V)N − V.
+///
+/// `v` points away from the surface (to the viewer) and so does the result. `n` must be unit
+/// length; `v` may have any length (R has the same length). Either side of `n` works: the
+/// formula is symmetric under `n → −n`. Equals glam's `(-v).reflect(n)`. NaN in, NaN out.
+#[inline]
+#[must_use]
+pub fn reflect(v: Vec3, n: Vec3) -> Vec3 {
+    2.0 * n.dot(v) * n - v
+}
+
+/// Returns cos θ_t for a ray meeting an interface with `|cos θ_i| = cos_i` and relative index
+/// `eta = η_i/η_t`, or `None` under total internal reflection.
+///
+/// This is the single TIR predicate of the crate: [`refract`], the Fresnel functions and the ray
+/// tree all decide TIR here, so the transmitted direction exists exactly when the Fresnel
+/// reflectance is below 1. Grazing transmission (sin²θ_t = 1 exactly) counts as TIR, as in pbrt.
+/// `None` also for NaN input (the comparison fails).
+#[inline]
+pub(crate) fn cos_transmitted(cos_i: f32, eta: f32) -> Option<f32> {
+    let c = cos_i.min(1.0);
+    // 1 − c² as (1 − c)(1 + c): exact near normal incidence, never negative for c ≤ 1.
+    let sin2_i = (1.0 - c) * (1.0 + c);
+    let sin2_t = eta * eta * sin2_i;
+    if sin2_t < 1.0 {
+        Some((1.0 - sin2_t).sqrt())
+    } else {
+        None
+    }
+}
+
+/// Returns `true` when `eta` is a usable refractive index: positive and finite.
+#[inline]
+pub(crate) fn valid_index(eta: f32) -> bool {
+    eta > 0.0 && eta.is_finite()
+}
+
+/// Returns the Snell transmission direction T for a viewer direction `v` in a medium of index
+/// `eta_i` crossing into a medium of index `eta_t`, or `None` under total internal reflection.
+///
+/// `v` points away from the surface into the medium it lies in (`eta_i`), whichever side of `n`
+/// that is: when `n·v < 0` (a ray leaving through the back of the surface) the normal is flipped
+/// before the formula is applied. T points away from the surface into the other medium, so
+/// `T·n` has the opposite sign to `v·n`. With N on V's side and η_r = η_i/η_t:
+///
+/// T = (η_r (N·V) − sqrt(1 − η_r²(1 − (N·V)²))) N − η_r V.
+///
+/// `v` and `n` must be unit length. Edge cases:
+/// - sin²θ_t ≥ 1 is total internal reflection: `None` (the shared predicate, so the Fresnel
+///   reflectance is exactly 1 there). Grazing incidence from the denser side is TIR.
+/// - `eta_i == eta_t` passes straight through: `Some(-v)` exactly.
+/// - `|n·v|` slightly above 1 from rounding is clamped to 1 (normal incidence).
+/// - an index that is not positive and finite, or NaN in `v` or `n`, gives `None`.
+#[inline]
+#[must_use]
+pub fn refract(v: Vec3, n: Vec3, eta_i: f32, eta_t: f32) -> Option<Vec3> {
+    if !valid_index(eta_i) || !valid_index(eta_t) {
+        return None;
+    }
+    if eta_i == eta_t {
+        return if v.is_finite() { Some(-v) } else { None };
+    }
+    let mut cos_i = n.dot(v);
+    let mut n = n;
+    if cos_i < 0.0 {
+        cos_i = -cos_i;
+        n = -n;
+    }
+    let eta = eta_i / eta_t;
+    let cos_t = cos_transmitted(cos_i, eta)?;
+    let c = cos_i.min(1.0);
+    let t = (eta * c - cos_t) * n - eta * v;
+    if t.is_finite() { Some(t) } else { None }
+}
+
+/// Returns the transmission half vector H' for a viewer direction `v` in a medium of index
+/// `eta_v` and a light direction `l` seen through the surface, in a medium of index `eta_l`.
+///
+/// H' is the normal of the (micro)facet that refracts light arriving from `l` into `v`: the
+/// generalized half vector of Walter et al. (2007),
+///
+/// H' = normalize(η_v V + η_l L) · sign(η_l − η_v),
+///
+/// which equals the lecture's (V + βL)/(β − 1) with β = η_l/η_v once `l` points *to* the light
+/// (the lecture's printed (V − βL)/(β − 1) holds only for `l` as the light's direction of travel).
+/// The division by β − 1 only fixes the sign, so this function never divides by it. The result is
+/// unit length and oriented toward the light's side: `H'·l > 0` and `H'·v < 0`, so with N facing
+/// the viewer the transmitted lobe is (−N·H')^n', which is 1 when `l` lies exactly on the refracted
+/// view ray (then H' = −N).
+///
+/// `v` and `l` must be unit length and both point away from the surface. Returns `None` when
+/// there is no transmitted highlight:
+/// - the interface is index-matched, `|η_l/η_v − 1| <` [`INDEX_MATCH_TOLERANCE`] (at β = 1 light
+///   passes straight through, and near it H' is ill-conditioned);
+/// - the light is too far off the refracted view ray for any facet to refract it into `v`,
+///   `−L·V ≤ min(η)/max(η)` (then `H'·l` and `H'·v` would not have opposite signs);
+/// - the sum is degenerate or an input is NaN, infinite, or an index not positive and finite.
+#[inline]
+#[must_use]
+pub fn transmission_half_vector(v: Vec3, l: Vec3, eta_v: f32, eta_l: f32) -> Option<Vec3> {
+    if !valid_index(eta_v) || !valid_index(eta_l) {
+        return None;
+    }
+    let beta = eta_l / eta_v;
+    // `!(x >= tol)` also rejects NaN.
+    if !((beta - 1.0).abs() >= INDEX_MATCH_TOLERANCE) {
+        return None;
+    }
+    let sum = eta_v * v + eta_l * l;
+    let h = sum.try_normalize()?;
+    let h = if eta_l > eta_v { h } else { -h };
+    // The facet must separate the two directions: light on its front, viewer on its back. This
+    // one test covers "too far off the refracted ray" (−L·V ≤ min/max) and rounding at its edge.
+    if h.dot(l) > 0.0 && h.dot(v) < 0.0 {
+        Some(h)
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn half_vector_of_opposite_directions_is_zero() {
+        let v = Vec3::new(0.3, 0.4, 0.5).normalize();
+        assert_eq!(half_vector(v, -v), Vec3::ZERO);
+        assert_eq!(half_vector(Vec3::NAN, v), Vec3::ZERO);
+    }
+
+    #[test]
+    fn reflect_matches_glam_with_opposite_incident_convention() {
+        let n = Vec3::Z;
+        let v = Vec3::new(0.6, 0.0, 0.8);
+        let r = reflect(v, n);
+        assert_relative_eq!(r.x, -0.6);
+        assert_relative_eq!(r.z, 0.8);
+        let g = (-v).reflect(n);
+        assert!((r - g).length() < 1e-6);
+    }
+
+    #[test]
+    fn refract_at_45_degrees_into_glass_matches_snell() {
+        let v = Vec3::new(
+            -core::f32::consts::FRAC_1_SQRT_2,
+            0.0,
+            core::f32::consts::FRAC_1_SQRT_2,
+        );
+        let t = refract(v, Vec3::Z, 1.0, ior::GLASS).unwrap();
+        // sin θt = sin 45° / 1.52, on the far side, continuing in +x.
+        assert_relative_eq!(t.x, core::f32::consts::FRAC_1_SQRT_2 / 1.52, epsilon = 1e-6);
+        assert!(t.z < 0.0);
+        assert_relative_eq!(t.length(), 1.0, epsilon = 1e-6);
+        // glam's GLSL form with the incident vector −v and η_r agrees.
+        let g = (-v).refract(Vec3::Z, 1.0 / ior::GLASS);
+        assert!((t - g).length() < 1e-6);
+    }
+
+    #[test]
+    fn refract_from_inside_flips_the_normal() {
+        // Viewer inside glass below the surface (v·n < 0), small angle: exits upward... no:
+        // v points into the glass (−z side); T points out to the +z side.
+        let v = Vec3::new(0.1, 0.0, -1.0).normalize();
+        let t = refract(v, Vec3::Z, ior::GLASS, 1.0).unwrap();
+        assert!(t.z > 0.0);
+        assert_relative_eq!(t.x.abs(), 1.52 * v.x.abs(), epsilon = 1e-6);
+        // Past the critical angle: TIR.
+        let v = Vec3::new(0.8, 0.0, -0.6);
+        assert_eq!(refract(v, Vec3::Z, ior::GLASS, 1.0), None);
+    }
+
+    #[test]
+    fn refract_rejects_bad_indices() {
+        let v = Vec3::Z;
+        assert_eq!(refract(v, Vec3::Z, 0.0, 1.5), None);
+        assert_eq!(refract(v, Vec3::Z, 1.0, -1.5), None);
+        assert_eq!(refract(v, Vec3::Z, f32::NAN, 1.5), None);
+        assert_eq!(refract(v, Vec3::Z, 1.0, f32::INFINITY), None);
+        assert_eq!(refract(Vec3::NAN, Vec3::Z, 1.0, 1.5), None);
+        assert_eq!(refract(v, Vec3::Z, 1.5, 1.5), Some(-v));
+    }
+
+    #[test]
+    fn transmission_half_vector_is_minus_n_on_the_refracted_ray() {
+        for (eta_v, eta_l) in [(1.0, 1.5), (1.5, 1.0), (1.33, 2.417)] {
+            let n = Vec3::Z;
+            let v = Vec3::new(0.3, -0.2, 0.9).normalize();
+            let l = refract(v, n, eta_v, eta_l).unwrap();
+            let h = transmission_half_vector(v, l, eta_v, eta_l).unwrap();
+            assert_relative_eq!(-n.dot(h), 1.0, epsilon = 1e-5);
+            assert!(h.dot(l) > 0.0 && h.dot(v) < 0.0);
+        }
+    }
+
+    #[test]
+    fn transmission_half_vector_edge_cases() {
+        let v = Vec3::Z;
+        assert_eq!(transmission_half_vector(v, -v, 1.0, 1.0), None);
+        assert_eq!(transmission_half_vector(v, -v, 1.0, 1.00001), None);
+        // Light on the viewer's side of a glass surface: no transmitted facet.
+        assert_eq!(transmission_half_vector(v, Vec3::X, 1.0, 1.5), None);
+        assert_eq!(transmission_half_vector(v, -v, 1.0, f32::NAN), None);
+    }
+}
