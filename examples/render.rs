@@ -1,48 +1,236 @@
-//! Renders the default scene to `hall.png` (placeholder until the ray tree lands: local Hall
-//! shading of two spheres over a plane, no secondary rays).
+//! Renders hall's default scene (a Whitted-style picture: checkerboard floor, glass sphere,
+//! mirror sphere, two colored lights, ambient light) through the ray-tree evaluator.
+//!
+//! `cargo run --release --example render -- --help` lists the flags.
 
-use hall::{Light, Material, Rgb, ShadingGeometry, Vec3, shading};
+use hall::shapes::{self, PixelResult};
+use hall::{Bottom, Counters, Offset, PhongShader, RayTree, Rgb, Settings, Shader, Terms, Tracer};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
-fn main() {
-    let (w, h) = (512u32, 384u32);
-    let eye = Vec3::new(0.0, 1.0, 5.0);
-    let spheres = [
-        (Vec3::new(-0.9, 1.0, 0.0), 1.0, Material::plastic(Rgb::new(0.8, 0.2, 0.1))),
-        (Vec3::new(1.2, 0.8, -0.5), 0.8, Material::plastic(Rgb::new(0.1, 0.3, 0.8))),
-    ];
-    let lights = [
-        Light::point(Vec3::new(-4.0, 6.0, 4.0), Rgb::new(1.0, 0.95, 0.85)),
-        Light::point(Vec3::new(5.0, 4.0, 2.0), Rgb::new(0.3, 0.35, 0.5)),
-    ];
-    let mut img = image::RgbImage::new(w, h);
-    for (x, y, px) in img.enumerate_pixels_mut() {
-        let u = (x as f32 + 0.5) / w as f32 * 2.0 - 1.0;
-        let v = 1.0 - (y as f32 + 0.5) / h as f32 * 2.0;
-        let d = Vec3::new(u * 0.75, v * 0.75 * h as f32 / w as f32, -1.0).normalize();
-        let mut best = (f32::INFINITY, None);
-        for (c, r, m) in &spheres {
-            let oc = eye - *c;
-            let b = oc.dot(d);
-            let disc = b * b - (oc.length_squared() - r * r);
-            if disc > 0.0 {
-                let t = -b - disc.sqrt();
-                if t > 0.0 && t < best.0 {
-                    best = (t, Some((*c, *m)));
+const HELP: &str = "\
+render: hall's default scene through the Hall ray tree
+
+USAGE: cargo run --release --example render -- [FLAGS]
+
+  --size WxH         image size (default 1024x768)
+  --samples N        stratified samples per pixel, a square number (default 4; 1 for timing)
+  --depth N          maximum tree depth, primary ray = 0 (default 12, capped at 32)
+  --epsilon E        cut branches whose weight is below E (default 0.0009765625)
+  --shader NAME      hall (default) or phong (the lecture's assignment equation)
+  --offset NAME      robust (default) or fixed[:EPS] (EPS default 1e-4)
+  --bottom NAME      what cut branches return: black (default), background or ambient
+  --scale S          multiply every length of the scene by S (default 1)
+  --passes           also write one PNG per term of the equation at the first hit
+                     (OUTPUT_<term>.png) and summed over the tree (OUTPUT_tree_<term>.png)
+  --tree X Y         also write the ray tree of pixel (X, Y) as OUTPUT_tree.dot and .svg
+  --output PATH      where to write the image (default hall.png)
+  --help             this text
+
+Linear color goes to 8-bit sRGB by clipping to [0, 1] and the sRGB transfer function.";
+
+struct Args {
+    width: u32,
+    height: u32,
+    samples: u32,
+    settings: Settings,
+    phong: bool,
+    scale: f32,
+    passes: bool,
+    tree: Option<(u32, u32)>,
+    output: PathBuf,
+}
+
+fn parse() -> Result<Args, String> {
+    let mut a = Args {
+        width: 1024,
+        height: 768,
+        samples: 4,
+        settings: Settings::default(),
+        phong: false,
+        scale: 1.0,
+        passes: false,
+        tree: None,
+        output: PathBuf::from("hall.png"),
+    };
+    let mut it = std::env::args().skip(1);
+    let num = |v: Option<String>, what: &str| -> Result<f64, String> {
+        v.ok_or(format!("{what} needs a value"))?
+            .parse::<f64>()
+            .map_err(|e| format!("{what}: {e}"))
+    };
+    while let Some(flag) = it.next() {
+        match flag.as_str() {
+            "--help" | "-h" => {
+                println!("{HELP}");
+                std::process::exit(0);
+            }
+            "--size" => {
+                let v = it.next().ok_or("--size needs WxH")?;
+                let (w, h) = v.split_once('x').ok_or("--size needs WxH")?;
+                a.width = w.parse().map_err(|e| format!("--size: {e}"))?;
+                a.height = h.parse().map_err(|e| format!("--size: {e}"))?;
+                if a.width == 0 || a.height == 0 {
+                    return Err("--size must be positive".into());
                 }
             }
-        }
-        let color = match best {
-            (t, Some((c, m))) => {
-                let p = eye + t * d;
-                let g = ShadingGeometry::facing(-d, (p - c).normalize(), 1.0, m.ior);
-                let samples: Vec<_> = lights.iter().filter_map(|l| l.sample(p)).collect();
-                shading::shade_local(&m, &g, &samples, &[], Rgb::splat(0.08)).total()
+            "--samples" => a.samples = num(it.next(), "--samples")? as u32,
+            "--depth" => a.settings.max_depth = num(it.next(), "--depth")? as u32,
+            "--epsilon" => a.settings.epsilon = num(it.next(), "--epsilon")? as f32,
+            "--scale" => a.scale = num(it.next(), "--scale")? as f32,
+            "--shader" => match it.next().as_deref() {
+                Some("hall") => a.phong = false,
+                Some("phong") => a.phong = true,
+                _ => return Err("--shader is hall or phong".into()),
+            },
+            "--offset" => {
+                let v = it.next().ok_or("--offset needs a value")?;
+                a.settings.offset = match v.split_once(':') {
+                    None if v == "robust" => Offset::Robust,
+                    None if v == "fixed" => Offset::Fixed(1e-4),
+                    Some(("fixed", e)) => {
+                        Offset::Fixed(e.parse().map_err(|e| format!("--offset: {e}"))?)
+                    }
+                    _ => return Err("--offset is robust or fixed[:EPS]".into()),
+                };
             }
-            _ => Rgb::new(0.05, 0.05, 0.08),
-        };
-        let enc = |c: f32| (c.clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0 + 0.5) as u8;
-        *px = image::Rgb([enc(color.r), enc(color.g), enc(color.b)]);
+            "--bottom" => {
+                a.settings.bottom = match it.next().as_deref() {
+                    Some("black") => Bottom::Black,
+                    Some("background") => Bottom::Background,
+                    Some("ambient") => Bottom::Ambient,
+                    _ => return Err("--bottom is black, background or ambient".into()),
+                }
+            }
+            "--passes" => a.passes = true,
+            "--tree" => {
+                let x = num(it.next(), "--tree X")? as u32;
+                let y = num(it.next(), "--tree Y")? as u32;
+                a.tree = Some((x, y));
+            }
+            "--output" => a.output = PathBuf::from(it.next().ok_or("--output needs a path")?),
+            other => return Err(format!("unknown flag {other} (try --help)")),
+        }
     }
-    img.save("hall.png").expect("write hall.png");
-    println!("wrote hall.png ({w}x{h})");
+    Ok(a)
+}
+
+fn save(path: &Path, w: u32, h: u32, px: impl Iterator<Item = Rgb>) -> Result<(), String> {
+    let bytes: Vec<u8> = px.flat_map(|c| c.to_srgb8()).collect();
+    image::save_buffer(path, &bytes, w, h, image::ExtendedColorType::Rgb8)
+        .map_err(|e| format!("writing {}: {e}", path.display()))
+}
+
+fn sibling(out: &Path, suffix: &str) -> PathBuf {
+    let stem = out.file_stem().and_then(|s| s.to_str()).unwrap_or("hall");
+    out.with_file_name(format!("{stem}_{suffix}"))
+}
+
+fn run<Sh: Shader>(a: &Args, tracer: Tracer<Sh>) -> Result<(), String> {
+    let (scene, camera) = shapes::default_scene(a.scale);
+    let (w, h) = (a.width, a.height);
+    let start = Instant::now();
+    let pixels: Vec<PixelResult> = (0..h)
+        .into_par_iter()
+        .flat_map_iter(|y| {
+            let (tracer, scene, camera) = (&tracer, &scene, &camera);
+            (0..w).map(move |x| {
+                shapes::render_pixel(tracer, scene, camera, (x, y), (w, h), a.samples)
+            })
+        })
+        .collect();
+    let elapsed = start.elapsed().as_secs_f64();
+    let mut c = Counters::default();
+    let mut failed = 0u64;
+    for p in &pixels {
+        c.add(&p.counters);
+        failed += u64::from(p.failed);
+    }
+    save(&a.output, w, h, pixels.iter().map(|p| p.color))?;
+    let n = shapes::grid_side(a.samples);
+    println!(
+        "wrote {} ({w}x{h}, {} samples per pixel)",
+        a.output.display(),
+        n * n
+    );
+    println!(
+        "rays: {} primary, {} shadow, {} reflected, {} transmitted ({} in all)",
+        c.primary,
+        c.shadow,
+        c.reflection,
+        c.transmission,
+        c.rays()
+    );
+    println!(
+        "tree: {} nodes, deepest level {}, {} branches cut by epsilon, {} by depth",
+        c.nodes, c.deepest, c.cut_by_epsilon, c.cut_by_depth
+    );
+    if failed > 0 {
+        println!("{failed} samples failed (unusable hits) and count as black");
+    }
+    println!(
+        "time: {:.3} s on {} threads, {:.2} Mrays/s",
+        elapsed,
+        rayon::current_num_threads(),
+        c.rays() as f64 / elapsed / 1e6
+    );
+    if a.passes {
+        // Two decompositions of the same image: the equation at the first hit (what a
+        // compositor expects: mirror images under "reflection from surfaces"), and the tree sum
+        // (every node's light under its own term, weighted by its path).
+        for (k, name) in Terms::NAMES.iter().enumerate() {
+            let path = sibling(&a.output, &format!("{name}.png"));
+            save(
+                &path,
+                w,
+                h,
+                pixels.iter().map(|p| p.first_hit.to_array()[k]),
+            )?;
+            let tree = sibling(&a.output, &format!("tree_{name}.png"));
+            save(&tree, w, h, pixels.iter().map(|p| p.terms.to_array()[k]))?;
+            println!("wrote {} and {}", path.display(), tree.display());
+        }
+        let path = sibling(&a.output, "background.png");
+        save(&path, w, h, pixels.iter().map(|p| p.background))?;
+        println!("wrote {}", path.display());
+    }
+    if let Some((x, y)) = a.tree {
+        if x >= w || y >= h {
+            return Err(format!("--tree {x} {y} is outside the {w}x{h} image"));
+        }
+        let (o, d) = camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+        let mut tree = RayTree::new();
+        let t = tracer
+            .trace_with(&scene, o, d, &mut tree)
+            .map_err(|e| e.to_string())?;
+        let dot = sibling(&a.output, "tree.dot");
+        let svg = sibling(&a.output, "tree.svg");
+        std::fs::write(&dot, tree.to_dot()).map_err(|e| e.to_string())?;
+        std::fs::write(&svg, tree.to_svg()).map_err(|e| e.to_string())?;
+        println!(
+            "ray tree of pixel ({x}, {y}): {} nodes, color {:?}; wrote {} and {}",
+            tree.nodes.len(),
+            t.color,
+            dot.display(),
+            svg.display()
+        );
+    }
+    Ok(())
+}
+
+fn main() {
+    let result = parse().and_then(|a| {
+        if a.phong {
+            let t = Tracer::with_shader(a.settings, PhongShader).map_err(|e| e.to_string())?;
+            run(&a, t)
+        } else {
+            let t = Tracer::new(a.settings).map_err(|e| e.to_string())?;
+            run(&a, t)
+        }
+    });
+    if let Err(e) = result {
+        eprintln!("render: {e}");
+        std::process::exit(2);
+    }
 }

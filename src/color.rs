@@ -107,6 +107,35 @@ impl Rgb {
     }
 }
 
+/// Returns the sRGB encoding (IEC 61966-2-1 transfer function) of a linear value in \[0, 1\].
+///
+/// Values outside \[0, 1\] are clamped first; NaN becomes 0.
+#[inline]
+#[must_use]
+pub fn linear_to_srgb(x: f32) -> f32 {
+    let x = x.max(0.0).min(1.0);
+    if x <= 0.003_130_8 {
+        12.92 * x
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+impl Rgb {
+    /// Returns the 8-bit sRGB pixel for this linear color: the documented tone map of the
+    /// examples and the C host.
+    ///
+    /// The tone map is the identity on \[0, 1\] and clips above (Hall's model is an intensity
+    /// model without exposure control; the scenes are lit to stay below 1), followed by the
+    /// sRGB transfer function and rounding to nearest. NaN channels become 0.
+    #[inline]
+    #[must_use]
+    pub fn to_srgb8(self) -> [u8; 3] {
+        let enc = |c: f32| (linear_to_srgb(c) * 255.0 + 0.5) as u8;
+        [enc(self.r), enc(self.g), enc(self.b)]
+    }
+}
+
 impl From<[f32; 3]> for Rgb {
     #[inline]
     fn from(a: [f32; 3]) -> Self {

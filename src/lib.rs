@@ -3,7 +3,8 @@
 //! The Hall & Greenberg (1983) illumination model and Whitted (1980) ray trees, as a library a
 //! renderer can take one layer at a time: vector helpers ([`optics`]), Fresnel and attenuation
 //! choices ([`fresnel`], [`attenuation`]), materials and lights ([`material`], [`light`]), and
-//! the shading equation term by term ([`shading`]).
+//! the shading equation term by term ([`shading`]), and a ray-tree evaluator ([`trace`]) over
+//! any host's geometry through the [`Scene`] trait, with example shapes ([`shapes`]).
 //!
 //! ## Conventions
 //!
@@ -48,10 +49,14 @@ pub mod color;
 pub mod fresnel;
 pub mod light;
 pub mod material;
+pub mod offset;
 pub mod optics;
+pub mod record;
 #[cfg(feature = "reference")]
 pub mod reference;
 pub mod shading;
+pub mod shapes;
+pub mod trace;
 
 pub use attenuation::Attenuation;
 pub use color::Rgb;
@@ -59,5 +64,11 @@ pub use fresnel::Fresnel;
 pub use glam::Vec3;
 pub use light::{Falloff, Light, LightSample};
 pub use material::{Material, MaterialError, SpecularLobe, TransmissionLobe};
+pub use offset::Offset;
 pub use optics::{half_vector, ior, reflect, refract, transmission_half_vector};
+pub use record::RayTree;
 pub use shading::{ShadingGeometry, Terms};
+pub use trace::{
+    Bottom, Counters, HallShader, Hit, Medium, PhongShader, Ray, Scene, Settings, Shader, Trace,
+    TraceError, Tracer,
+};

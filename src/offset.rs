@@ -1,0 +1,92 @@
+//! Starting secondary rays off a surface without hitting it again ("shadow acne").
+//!
+//! A hit point carries rounding error that grows with the size of its coordinates, so a fixed
+//! epsilon either vanishes in rounding at large coordinates (1000 + 1e-5 == 1000 in f32) or skips
+//! real geometry at small ones. [`offset_ray_origin`] is Wächter & Binder's method (Ray Tracing
+//! Gems, ch. 6): move the point a fixed number of ulps along the geometric normal, per
+//! component, so the offset scales with the coordinate; near the origin, where ulps collapse
+//! into denormals, fall back to a small absolute offset.
+
+use glam::Vec3;
+
+/// Below this coordinate magnitude the ulp offset is replaced by an absolute one (1/32).
+const ORIGIN: f32 = 1.0 / 32.0;
+/// The absolute offset used near the origin, per unit of normal (1/65536).
+const FLOAT_SCALE: f32 = 1.0 / 65536.0;
+/// The offset in ulps, per unit of normal (256).
+const INT_SCALE: f32 = 256.0;
+
+/// How the tracer starts secondary rays (shadow, reflected, transmitted) off a surface.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Offset {
+    /// Wächter & Binder's ulp-scaled offset along the geometric normal ([`offset_ray_origin`]):
+    /// correct from about 1e-2 to beyond 1e6 scene units without tuning.
+    #[default]
+    Robust,
+    /// The classic fixed epsilon: the origin moves `eps` scene units along the geometric normal.
+    /// Kept for comparison: it fails at large coordinates, where `eps` is below the rounding
+    /// error of the hit point, and at small ones, where it skips real geometry.
+    Fixed(f32),
+}
+
+impl Offset {
+    /// Returns the origin for a ray leaving point `p` on the side of `n`, where `n` is the unit
+    /// geometric normal already flipped to the side the new ray leaves on.
+    #[inline]
+    #[must_use]
+    pub fn apply(self, p: Vec3, n: Vec3) -> Vec3 {
+        match self {
+            Offset::Robust => offset_ray_origin(p, n),
+            Offset::Fixed(eps) => p + eps * n,
+        }
+    }
+}
+
+/// Returns `p` moved off its surface along `n` (Wächter & Binder, Ray Tracing Gems ch. 6).
+///
+/// `n` is the geometric normal (unit length) on the side the new ray leaves on: the outward
+/// normal for a reflected ray or a shadow ray toward a light on the outside, its negation for a
+/// transmitted ray. Each component of `p` moves by about `256·|n_i|` ulps away from the surface;
+/// components smaller than 1/32 in magnitude move by `n_i/65536` instead. The method assumes `p`
+/// is accurate to a few ulps (computed from the surface, not only from `o + t·d`); the example
+/// shapes refine their hit points to make that so. Non-finite `p` is returned unchanged.
+#[inline]
+#[must_use]
+pub fn offset_ray_origin(p: Vec3, n: Vec3) -> Vec3 {
+    let one = |p: f32, n: f32| -> f32 {
+        if !p.is_finite() {
+            return p;
+        }
+        // A numeric conversion truncating toward zero, not a bit cast.
+        let of = (INT_SCALE * n) as i32;
+        let bits = p.to_bits() as i32;
+        let moved = f32::from_bits(bits.wrapping_add(if p < 0.0 { -of } else { of }) as u32);
+        if p.abs() < ORIGIN {
+            p + FLOAT_SCALE * n
+        } else {
+            moved
+        }
+    };
+    Vec3::new(one(p.x, n.x), one(p.y, n.y), one(p.z, n.z))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn moves_to_the_normal_side_at_every_scale() {
+        for s in [1e-3f32, 1.0, 1e3, 1e5, 1e7] {
+            let p = Vec3::new(s, -s, 0.5 * s);
+            let n = Vec3::new(1.0, 1.0, 1.0).normalize();
+            let q = offset_ray_origin(p, n);
+            assert!((q - p).dot(n) > 0.0, "scale {s}");
+            let q = offset_ray_origin(p, -n);
+            assert!((q - p).dot(n) < 0.0, "scale {s}");
+        }
+        // A fixed epsilon vanishes in rounding at large coordinates.
+        let p = Vec3::splat(1e4);
+        assert_eq!(Offset::Fixed(1e-4).apply(p, Vec3::X), p);
+        assert_ne!(Offset::Robust.apply(p, Vec3::X), p);
+    }
+}
