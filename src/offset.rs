@@ -5,7 +5,12 @@
 //! real geometry at small ones. [`offset_ray_origin`] is Wächter & Binder's method (Ray Tracing
 //! Gems, ch. 6): move the point a fixed number of ulps along the geometric normal, per
 //! component, so the offset scales with the coordinate; near the origin, where ulps collapse
-//! into denormals, fall back to a small absolute offset.
+//! into denormals, fall back to a small absolute offset (1/65536). That fallback is where the
+//! method stops being scale invariant: a scene whose coordinates are all below 1/32 sees a fixed
+//! epsilon. [`offset_by_error_bound`] is the other robust method, pbrt's: when the host knows a
+//! bound on the error of its hit point (the example shapes do), move by that bound, which scales
+//! with the quantities the point was computed from at every scale down to denormals.
+//! [`Offset::Robust`] uses the error bound when a hit carries one and Wächter & Binder otherwise.
 
 use glam::Vec3;
 
@@ -19,8 +24,11 @@ const INT_SCALE: f32 = 256.0;
 /// How the tracer starts secondary rays (shadow, reflected, transmitted) off a surface.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Offset {
-    /// Wächter & Binder's ulp-scaled offset along the geometric normal ([`offset_ray_origin`]):
-    /// correct from about 1e-2 to beyond 1e6 scene units without tuning.
+    /// Scale-aware offsets along the geometric normal: by the hit's error bound when it has one
+    /// ([`offset_by_error_bound`]), else Wächter & Binder's ulp offset ([`offset_ray_origin`]).
+    /// With error bounds the default scene renders the same from scale 1e-5 to 1e4 (the tests
+    /// measure it); Wächter & Binder alone holds from about 1e-1 up, and below that degrades to
+    /// a fixed 1/65536.
     #[default]
     Robust,
     /// The classic fixed epsilon: the origin moves `eps` scene units along the geometric normal.
@@ -31,11 +39,15 @@ pub enum Offset {
 
 impl Offset {
     /// Returns the origin for a ray leaving point `p` on the side of `n`, where `n` is the unit
-    /// geometric normal already flipped to the side the new ray leaves on.
+    /// geometric normal already flipped to the side the new ray leaves on, and `error` a bound on
+    /// the absolute error of each component of `p` (0 when unknown).
     #[inline]
     #[must_use]
-    pub fn apply(self, p: Vec3, n: Vec3) -> Vec3 {
+    pub fn apply(self, p: Vec3, n: Vec3, error: f32) -> Vec3 {
         match self {
+            Offset::Robust if error > 0.0 && error.is_finite() => {
+                offset_by_error_bound(p, n, error)
+            }
             Offset::Robust => offset_ray_origin(p, n),
             Offset::Fixed(eps) => p + eps * n,
         }
@@ -70,6 +82,30 @@ pub fn offset_ray_origin(p: Vec3, n: Vec3) -> Vec3 {
     Vec3::new(one(p.x, n.x), one(p.y, n.y), one(p.z, n.z))
 }
 
+/// Returns `p` moved off its surface along `n` by the error bound `error` (pbrt-v4's
+/// `OffsetRayOrigin`).
+///
+/// `error` bounds the absolute error of each component of `p`; the point moves by
+/// `2·error·(|n_x| + |n_y| + |n_z|)` along `n` (so the true surface lies behind it whatever the
+/// rounding), then each component one more ulp away from the surface, so that the offset is
+/// never lost when it is added. `n` is unit, on the side the new ray leaves on.
+#[inline]
+#[must_use]
+pub fn offset_by_error_bound(p: Vec3, n: Vec3, error: f32) -> Vec3 {
+    let d = 2.0 * error * n.abs().element_sum();
+    let q = p + d * n;
+    let away = |q: f32, n: f32| -> f32 {
+        if n > 0.0 {
+            q.next_up()
+        } else if n < 0.0 {
+            q.next_down()
+        } else {
+            q
+        }
+    };
+    Vec3::new(away(q.x, n.x), away(q.y, n.y), away(q.z, n.z))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -86,7 +122,12 @@ mod tests {
         }
         // A fixed epsilon vanishes in rounding at large coordinates.
         let p = Vec3::splat(1e4);
-        assert_eq!(Offset::Fixed(1e-4).apply(p, Vec3::X), p);
-        assert_ne!(Offset::Robust.apply(p, Vec3::X), p);
+        assert_eq!(Offset::Fixed(1e-4).apply(p, Vec3::X, 0.0), p);
+        assert_ne!(Offset::Robust.apply(p, Vec3::X, 0.0), p);
+        assert!(Offset::Robust.apply(p, Vec3::X, 1e-3).x > p.x + 1e-3);
+        // The error-bound offset keeps working near the origin, scaled to the error.
+        let p = Vec3::splat(1e-6);
+        let q = offset_by_error_bound(p, Vec3::X, 1e-12);
+        assert!(q.x > p.x && q.x - p.x < 1e-10);
     }
 }

@@ -73,15 +73,31 @@ pub struct Sphere {
     pub surface: Surface,
 }
 
-/// An infinite plane through `point` with outward unit normal `normal`.
+/// A plane through `point` with outward unit normal `normal`, infinite or cut to a square.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plane {
-    /// A point on the plane.
+    /// A point on the plane (the centre of the square when `extent` is finite).
     pub point: Vec3,
     /// Unit normal toward the outside (up, for a floor).
     pub normal: Vec3,
     /// Its material.
     pub surface: Surface,
+    /// Half the side of the square the plane is cut to, on its own axes; `f32::INFINITY` for an
+    /// infinite plane.
+    pub extent: f32,
+}
+
+impl Plane {
+    /// Returns an infinite plane.
+    #[must_use]
+    pub fn infinite(point: Vec3, normal: Vec3, surface: Surface) -> Self {
+        Self {
+            point,
+            normal,
+            surface,
+            extent: f32::INFINITY,
+        }
+    }
 }
 
 /// One shape of a [`ListScene`].
@@ -92,6 +108,11 @@ pub enum Shape {
     /// A plane.
     Plane(Plane),
 }
+
+/// The example shapes' bound on the error of a refined hit point, in units of the magnitude it
+/// was computed from: 16 f32 ulps (2^-23 each) of |centre| + r for a sphere, of |p| + |anchor|
+/// for a plane.
+const POINT_ERROR_ULPS: f32 = 16.0 * f32::EPSILON;
 
 /// Returns the two distances at which `ray` meets the sphere, nearest first, by the
 /// numerically careful quadratic of Haines et al. (Ray Tracing Gems ch. 7): the discriminant
@@ -129,12 +150,15 @@ impl Sphere {
         let point = self.center + self.radius * n;
         let u = n.z.atan2(n.x);
         let v = n.y.clamp(-1.0, 1.0).acos();
+        // c + r·n̂ rounds at the scale of |c| + r (a few ulps; 16 ulps is a safe margin).
+        let error = POINT_ERROR_ULPS * (self.center.abs().max_element() + self.radius);
         Hit {
             t,
             point,
             geometric_normal: n,
             shading_normal: n,
             material: self.surface.pick(u, v),
+            error,
         }
     }
 }
@@ -150,7 +174,17 @@ impl Plane {
             return None;
         }
         let t = self.normal.dot(self.point - ray.origin) / denom;
-        (t > 0.0 && t < ray.t_max).then_some((t, 0))
+        if !(t > 0.0 && t < ray.t_max) {
+            return None;
+        }
+        if self.extent.is_finite() {
+            let (a, b) = self.axes();
+            let rel = ray.at(t) - self.point;
+            if rel.dot(a).abs() > self.extent || rel.dot(b).abs() > self.extent {
+                return None;
+            }
+        }
+        Some((t, 0))
     }
 
     fn hit(&self, ray: &Ray, t: f32) -> Hit {
@@ -159,7 +193,10 @@ impl Plane {
         let point = p - self.normal.dot(p - self.point) * self.normal;
         let (a, b) = self.axes();
         let rel = point - self.point;
+        // The reprojection rounds at the scale of the point and of the plane's anchor.
+        let error = POINT_ERROR_ULPS * (point.abs().max_element() + self.point.abs().max_element());
         Hit {
+            error,
             t,
             point,
             geometric_normal: self.normal,
@@ -443,8 +480,8 @@ pub fn render_pixel<S: Scene + ?Sized, Sh: Shader>(
     out
 }
 
-/// Returns the default scene, in the spirit of Whitted's 1980 picture: a red and yellow
-/// checkerboard floor, a glass sphere in front of a mirror sphere, a matte blue sphere, a warm
+/// Returns the default scene, in the spirit of Whitted's 1980 picture: a finite red and yellow
+/// checkerboard floor (18 × 18 squares), a glass sphere in front of a mirror sphere, a matte blue sphere, a warm
 /// and a cool light, ambient light and a sky. Every length (positions, radii, the checker size,
 /// the camera) is multiplied by `scale`, so scale-invariance tests can render the same picture
 /// at 1e-2 or 1e4 scene units.
@@ -459,6 +496,8 @@ pub fn default_scene(scale: f32) -> (ListScene, Camera) {
         kdr: 0.9,
         ..Material::matte(Rgb::new(0.85, 0.7, 0.1))
     };
+    // A finite board, as in Whitted's picture (an infinite one aliases into noise at the
+    // horizon).
     let floor = Plane {
         point: Vec3::ZERO,
         normal: Vec3::Y,
@@ -467,6 +506,7 @@ pub fn default_scene(scale: f32) -> (ListScene, Camera) {
             b: yellow,
             size: 1.0 * s,
         },
+        extent: 9.0 * s,
     };
     let glass = Material {
         tt: Attenuation::Exponential(Rgb::new(0.62, 0.9, 0.8).map(|t| t.powf(1.0 / s))),
@@ -506,7 +546,7 @@ pub fn default_scene(scale: f32) -> (ListScene, Camera) {
         sky: Sky {
             horizon: Rgb::new(0.55, 0.65, 0.8),
             zenith: Rgb::new(0.12, 0.25, 0.6),
-            ground: Rgb::new(0.2, 0.2, 0.2),
+            ground: Rgb::new(0.3, 0.36, 0.46),
         },
     };
     let camera = Camera::look_at(

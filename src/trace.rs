@@ -103,6 +103,10 @@ pub struct Hit {
     pub shading_normal: Vec3,
     /// The material at this point (its colors may vary per hit: a checkerboard, a texture).
     pub material: Material,
+    /// A bound on the absolute error of each component of `point`, in scene units; 0 when the
+    /// host does not know one. [`Offset::Robust`] offsets secondary rays by it when it is
+    /// positive (scale invariant at every scale) and by Wächter & Binder's ulp offset otherwise.
+    pub error: f32,
 }
 
 /// The host's geometry, lights and environment.
@@ -198,7 +202,7 @@ pub fn occlusion_by_closest_hit<S: Scene + ?Sized>(scene: &S, ray: &Ray, offset:
         } else {
             hit.geometric_normal
         };
-        let origin = offset.apply(hit.point, side);
+        let origin = offset.apply(hit.point, side, hit.error);
         let used = (origin - r.origin).dot(r.direction);
         travelled += used;
         r = Ray {
@@ -798,7 +802,7 @@ impl<Sh: Shader> Tracer<Sh> {
                 continue;
             }
             let side = if ng.dot(s.l) >= 0.0 { ng } else { -ng };
-            let origin = self.settings.offset.apply(p, side);
+            let origin = self.settings.offset.apply(p, side, hit.error);
             let t_max = if s.distance.is_finite() {
                 (s.distance - (origin - p).dot(s.l)) * (1.0 - SHADOW_EPSILON)
             } else {
@@ -864,7 +868,7 @@ impl<Sh: Shader> Tracer<Sh> {
                 r = reflect(v, ng);
             }
             let child = Node {
-                ray: Ray::new(self.settings.offset.apply(p, ng), r),
+                ray: Ray::new(self.settings.offset.apply(p, ng, hit.error), r),
                 kind: RayKind::Reflection,
                 depth,
                 weight: w * wr,
@@ -888,7 +892,7 @@ impl<Sh: Shader> Tracer<Sh> {
                 node.media.popped()
             };
             let child = Node {
-                ray: Ray::new(self.settings.offset.apply(p, -ng), t),
+                ray: Ray::new(self.settings.offset.apply(p, -ng, hit.error), t),
                 kind: RayKind::Transmission,
                 depth,
                 weight: w * wt,

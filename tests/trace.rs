@@ -1,0 +1,550 @@
+//! The ray-tree evaluator: scale invariance of the robust offset, termination, exact counters,
+//! the ε bound, work that follows need, per-term outputs, determinism across threads, and media.
+
+use hall::attenuation::Attenuation;
+use hall::record::{Outcome, RayTree};
+use hall::shapes::{self, Camera, ListScene, Plane, Shape, Sky, Sphere, Surface};
+use hall::trace::{MAX_DEPTH_CAP, RayKind};
+use hall::{Fresnel, Light, Material, Offset, Rgb, Settings, Tracer, Vec3};
+use rayon::prelude::*;
+
+const W: u32 = 120;
+const H: u32 = 90;
+
+fn render(tracer: &Tracer, scene: &ListScene, cam: &Camera, w: u32, h: u32) -> Vec<[u8; 3]> {
+    (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|p| {
+            shapes::render_pixel(tracer, scene, cam, p, (w, h), 1)
+                .color
+                .to_srgb8()
+        })
+        .collect()
+}
+
+/// Fraction of pixels where some channel differs by more than `tol` (8-bit steps).
+fn mismatch(a: &[[u8; 3]], b: &[[u8; 3]], tol: u8) -> f64 {
+    let bad = a
+        .iter()
+        .zip(b)
+        .filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > tol))
+        .count();
+    bad as f64 / a.len() as f64
+}
+
+fn scaled_scene(scale: f32) -> (ListScene, Camera) {
+    let (mut scene, cam) = shapes::default_scene(scale);
+    // Attenuation off (T^D is not scale invariant unless T is rescaled) and no falloff.
+    scene.map_materials(|m| {
+        m.tt = Attenuation::None;
+        m.tr = Attenuation::None;
+    });
+    (scene, cam)
+}
+
+#[test]
+fn robust_offset_is_scale_invariant_and_fixed_epsilon_fails_at_large_scale() {
+    let robust = Tracer::new(Settings::default()).unwrap();
+    let (s1, c1) = scaled_scene(1.0);
+    let base = render(&robust, &s1, &c1, W, H);
+    for scale in [1e-2f32, 1e4] {
+        let (s, c) = scaled_scene(scale);
+        let img = render(&robust, &s, &c, W, H);
+        let m = mismatch(&base, &img, 1);
+        println!(
+            "robust offset, scale {scale:e}: {:.3} % of pixels off by more than 1/255",
+            100.0 * m
+        );
+        assert!(m <= 0.001, "scale {scale}: {:.3} % mismatched", 100.0 * m);
+    }
+    // The classic fixed epsilon works at scale 1 but its offset vanishes in rounding at 1e4,
+    // where the ulp of a coordinate is about 1e-3: shadow acne everywhere.
+    let fixed = Tracer::new(Settings {
+        offset: Offset::Fixed(1e-4),
+        ..Settings::default()
+    })
+    .unwrap();
+    let at_one = mismatch(&base, &render(&fixed, &s1, &c1, W, H), 1);
+    let (s, c) = scaled_scene(1e4);
+    let at_big = mismatch(&base, &render(&fixed, &s, &c, W, H), 1);
+    println!(
+        "fixed epsilon 1e-4: {:.2} % off at scale 1, {:.2} % at 1e4",
+        100.0 * at_one,
+        100.0 * at_big
+    );
+    assert!(at_one <= 0.001);
+    assert!(
+        at_big > 0.05,
+        "fixed epsilon should fail at scale 1e4, got {:.3} %",
+        100.0 * at_big
+    );
+}
+
+/// Wraps a scene and drops its hits' error bounds, so the robust offset falls back to
+/// Wächter & Binder's ulp offset alone (what a host that reports no error bound gets).
+struct NoErrorBounds<'a>(&'a ListScene);
+
+impl hall::Scene for NoErrorBounds<'_> {
+    fn intersect(&self, ray: &hall::Ray) -> Option<hall::Hit> {
+        self.0.intersect(ray).map(|h| hall::Hit { error: 0.0, ..h })
+    }
+    fn occlusion(&self, ray: &hall::Ray, offset: Offset) -> Rgb {
+        self.0.occlusion(ray, offset)
+    }
+    fn lights(&self) -> &[Light] {
+        self.0.lights()
+    }
+    fn ambient(&self) -> Rgb {
+        self.0.ambient()
+    }
+    fn background(&self, d: Vec3) -> Rgb {
+        self.0.background(d)
+    }
+}
+
+fn render_dyn(tracer: &Tracer, scene: &dyn hall::Scene, cam: &Camera) -> Vec<[u8; 3]> {
+    (0..H)
+        .flat_map(|y| (0..W).map(move |x| (x, y)))
+        .map(|p| {
+            shapes::render_pixel(tracer, scene, cam, p, (W, H), 1)
+                .color
+                .to_srgb8()
+        })
+        .collect()
+}
+
+/// What happens at 1e-3 and below. With the hit's error bound (the example shapes report one)
+/// the offset scales with the scene down to 1e-5 and beyond. Wächter & Binder alone (a host
+/// that reports no bound) switches to an absolute offset of 1/65536 for coordinates under 1/32,
+/// which at these scales is a large fraction of the scene: measured here, stated in the docs.
+#[test]
+fn offsets_below_scale_1e_2_are_measured() {
+    let robust = Tracer::new(Settings::default()).unwrap();
+    let (s1, c1) = scaled_scene(1.0);
+    let base = render(&robust, &s1, &c1, W, H);
+    let (mut bounds, mut wb) = (Vec::new(), Vec::new());
+    for scale in [1e-1f32, 1e-2, 1e-3, 1e-4, 1e-5] {
+        let (s, c) = scaled_scene(scale);
+        let with = mismatch(&base, &render_dyn(&robust, &s, &c), 1);
+        let without = mismatch(&base, &render_dyn(&robust, &NoErrorBounds(&s), &c), 1);
+        println!(
+            "scale {scale:e}: error-bound offset {:.2} %, Wächter & Binder alone {:.2} % of pixels off by > 1/255",
+            100.0 * with,
+            100.0 * without
+        );
+        bounds.push(with);
+        wb.push(without);
+    }
+    for (i, b) in bounds.iter().enumerate() {
+        assert!(
+            *b <= 0.001,
+            "error-bound offset at step {i}: {:.3} %",
+            100.0 * b
+        );
+    }
+    // Wächter & Binder holds at 1e-1 and degrades below its design range, more as scale shrinks.
+    assert!(wb[0] <= 0.001, "W&B at 1e-1: {:.3} %", 100.0 * wb[0]);
+    assert!(
+        wb[2] > 0.005,
+        "W&B at 1e-3 should show its fallback: {:.3} %",
+        100.0 * wb[2]
+    );
+    assert!(wb[4] >= wb[2]);
+}
+
+fn mirror_pair(mirror: Material) -> ListScene {
+    ListScene {
+        shapes: vec![
+            Shape::Plane(Plane::infinite(
+                Vec3::new(0.0, 0.0, -1.0),
+                Vec3::Z,
+                Surface::Uniform(mirror),
+            )),
+            Shape::Plane(Plane::infinite(
+                Vec3::new(0.0, 0.0, 1.0),
+                -Vec3::Z,
+                Surface::Uniform(mirror),
+            )),
+        ],
+        lights: vec![Light::point(Vec3::new(0.0, 0.5, 0.0), Rgb::WHITE)],
+        ambient: Rgb::splat(0.1),
+        sky: Sky::uniform(Rgb::splat(0.5)),
+    }
+}
+
+#[test]
+fn facing_perfect_mirrors_terminate_at_the_depth_cap() {
+    // Fsr = 1 and ksr = 1: the weight never falls, so only the depth cap stops the tree.
+    let perfect = Material {
+        fsr: Fresnel::Constant(Rgb::WHITE),
+        ..Material::mirror()
+    };
+    let scene = mirror_pair(perfect);
+    let tracer = Tracer::new(Settings {
+        max_depth: 1_000_000,
+        epsilon: 0.0,
+        ..Settings::default()
+    })
+    .unwrap();
+    assert_eq!(tracer.settings().max_depth, MAX_DEPTH_CAP);
+    let t = tracer
+        .trace(&scene, Vec3::ZERO, Vec3::new(0.3, 0.0, 1.0))
+        .unwrap();
+    let c = t.counters;
+    assert_eq!(c.deepest, MAX_DEPTH_CAP);
+    assert_eq!(c.reflection, u64::from(MAX_DEPTH_CAP));
+    assert_eq!(c.nodes, u64::from(MAX_DEPTH_CAP) + 1);
+    assert_eq!(c.cut_by_depth, 1);
+    assert!(t.color.is_finite());
+}
+
+#[test]
+fn facing_mirrors_give_exact_counters_for_each_depth() {
+    // A partly diffuse mirror (kdr and ksr both non-zero) facing another; a light between them.
+    // Each node casts one shadow ray and one reflected ray; nothing transmits.
+    let m = Material {
+        kdr: 0.3,
+        fdr: Rgb::WHITE,
+        ksr: 0.5,
+        ..Material::mirror()
+    };
+    let scene = mirror_pair(m);
+    for d in 0..8u32 {
+        let tracer = Tracer::new(Settings {
+            max_depth: d,
+            epsilon: 0.0,
+            ..Settings::default()
+        })
+        .unwrap();
+        let c = tracer.trace(&scene, Vec3::ZERO, Vec3::Z).unwrap().counters;
+        let d64 = u64::from(d);
+        assert_eq!(c.primary, 1);
+        assert_eq!(c.reflection, d64, "depth {d}");
+        assert_eq!(c.transmission, 0);
+        assert_eq!(c.nodes, d64 + 1);
+        assert_eq!(c.shadow, d64 + 1);
+        assert_eq!(c.deepest, d);
+        assert_eq!(c.cut_by_depth, 1);
+        assert_eq!(c.cut_by_epsilon, 0);
+    }
+}
+
+#[test]
+fn glass_plane_gives_exact_counters() {
+    // One glass plane, a light above: the primary ray's node casts a shadow ray, a reflected ray
+    // and a transmitted ray, both of which escape.
+    let scene = ListScene {
+        shapes: vec![Shape::Plane(Plane::infinite(
+            Vec3::ZERO,
+            Vec3::Y,
+            Surface::Uniform(Material::glass()),
+        ))],
+        lights: vec![Light::point(Vec3::new(0.0, 5.0, 0.0), Rgb::WHITE)],
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::splat(0.5)),
+    };
+    let dir = Vec3::new(0.3, -1.0, 0.0);
+    let tracer = Tracer::new(Settings {
+        max_depth: 1,
+        epsilon: 0.0,
+        ..Settings::default()
+    })
+    .unwrap();
+    let c = tracer
+        .trace(&scene, Vec3::new(0.0, 1.0, 0.0), dir)
+        .unwrap()
+        .counters;
+    assert_eq!(
+        (c.primary, c.shadow, c.reflection, c.transmission),
+        (1, 1, 1, 1)
+    );
+    assert_eq!(
+        (c.nodes, c.deepest, c.cut_by_depth, c.cut_by_epsilon),
+        (1, 1, 0, 0)
+    );
+    let tracer = Tracer::new(Settings {
+        max_depth: 0,
+        epsilon: 0.0,
+        ..Settings::default()
+    })
+    .unwrap();
+    let c = tracer
+        .trace(&scene, Vec3::new(0.0, 1.0, 0.0), dir)
+        .unwrap()
+        .counters;
+    assert_eq!(
+        (c.primary, c.shadow, c.reflection, c.transmission),
+        (1, 1, 0, 0)
+    );
+    assert_eq!((c.nodes, c.deepest, c.cut_by_depth), (1, 0, 2));
+}
+
+#[test]
+fn epsilon_cut_tree_is_smaller_and_within_the_derived_bound() {
+    let (scene, cam) = shapes::default_scene(1.0);
+    let depth = 12;
+    let full = Tracer::new(Settings {
+        max_depth: depth,
+        epsilon: 0.0,
+        ..Settings::default()
+    })
+    .unwrap();
+    let cut = Tracer::new(Settings {
+        max_depth: depth,
+        epsilon: 0.02,
+        ..Settings::default()
+    })
+    .unwrap();
+    // Largest radiance a branch can return in this scene: every material has kdr + ksr ≤ 1,
+    // kst ≤ 1, colors ≤ 1, and reflected plus transmitted weight ≤ 1, so one node adds at most
+    // L_local = Σ Il + Ia (max channel) and passes on at most what its children return; over at
+    // most depth + 1 levels, ending in the sky: L_max = (depth + 1) L_local + sky_max.
+    let l_local: f32 = scene
+        .lights
+        .iter()
+        .map(|l| l.intensity().max_channel())
+        .sum::<f32>()
+        + scene.ambient.max_channel();
+    let l_max = (depth + 1) as f32 * l_local
+        + scene
+            .sky
+            .horizon
+            .max_channel()
+            .max(scene.sky.zenith.max_channel());
+    let (mut nodes_full, mut nodes_cut, mut worst_ratio, mut max_diff) = (0u64, 0u64, 0f32, 0f32);
+    for y in (0..H).step_by(3) {
+        for x in (0..W).step_by(3) {
+            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
+            let a = full.trace(&scene, o, d).unwrap();
+            let b = cut.trace(&scene, o, d).unwrap();
+            nodes_full += a.counters.nodes;
+            nodes_cut += b.counters.nodes;
+            let diff = (a.color - b.color).map(f32::abs).max_channel();
+            let bound = b.counters.cut_weight as f32 * l_max;
+            assert!(
+                diff <= bound + 1e-6,
+                "pixel ({x},{y}): diff {diff} > bound {bound}"
+            );
+            // The cut only ever removes light (black bottom): the cut tree is never brighter.
+            assert!((b.color - a.color).max_channel() <= 1e-6);
+            max_diff = max_diff.max(diff);
+            if bound > 0.0 {
+                worst_ratio = worst_ratio.max(diff / bound);
+            }
+        }
+    }
+    println!(
+        "nodes: full {nodes_full}, ε-cut {nodes_cut}; max |Δ| {max_diff:.5}; worst Δ/bound {worst_ratio:.4}"
+    );
+    assert!(nodes_cut < nodes_full);
+}
+
+#[test]
+fn work_follows_need() {
+    let (mut scene, cam) = shapes::default_scene(1.0);
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let count = |scene: &ListScene| {
+        let mut c = hall::Counters::default();
+        for y in (0..H).step_by(4) {
+            for x in (0..W).step_by(4) {
+                c.add(&shapes::render_pixel(&tracer, scene, &cam, (x, y), (W, H), 1).counters);
+            }
+        }
+        c
+    };
+    let c = count(&scene);
+    assert!(c.transmission > 0 && c.reflection > 0);
+    // Opaque scene: no transmitted ray.
+    scene.map_materials(|m| {
+        if m.transmits() {
+            *m = Material::plastic(Rgb::new(0.5, 0.5, 0.5));
+        }
+    });
+    let c = count(&scene);
+    assert_eq!(c.transmission, 0);
+    assert!(c.reflection > 0);
+    // Only kdr non-zero: no secondary ray at all.
+    scene.map_materials(|m| *m = Material::matte(m.fdr.max_channel().max(0.2) * Rgb::WHITE));
+    let c = count(&scene);
+    assert_eq!((c.reflection, c.transmission), (0, 0));
+    assert!(c.shadow > 0);
+}
+
+#[test]
+fn per_term_outputs_sum_to_the_total() {
+    let (scene, cam) = shapes::default_scene(1.0);
+    let tracer = Tracer::new(Settings {
+        bottom: hall::Bottom::Ambient,
+        ..Settings::default()
+    })
+    .unwrap();
+    let mut checked = 0;
+    for y in (0..H).step_by(2) {
+        for x in (0..W).step_by(2) {
+            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
+            let t = tracer.trace(&scene, o, d).unwrap();
+            for sum in [
+                t.terms.total() + t.background,
+                t.first_hit.total() + t.background,
+            ] {
+                let err = (sum - t.color).map(f32::abs).max_channel();
+                assert!(
+                    err <= 1e-5 * t.color.max_channel().max(1.0),
+                    "({x},{y}): {sum:?} vs {:?}",
+                    t.color
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 1000);
+}
+
+#[test]
+fn parallel_render_is_bit_identical_to_one_thread() {
+    let (scene, cam) = shapes::default_scene(1.0);
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let pixel =
+        |i: u32| shapes::render_pixel(&tracer, &scene, &cam, (i % W, i / W), (W, H), 4).color;
+    let serial: Vec<Rgb> = (0..W * H).map(pixel).collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .unwrap();
+    let parallel: Vec<Rgb> = pool.install(|| (0..W * H).into_par_iter().map(pixel).collect());
+    let bits = |v: &[Rgb]| {
+        v.iter()
+            .flat_map(|c| c.to_array().map(f32::to_bits))
+            .collect::<Vec<u32>>()
+    };
+    assert_eq!(bits(&serial), bits(&parallel));
+}
+
+fn glass_sphere(center: Vec3, radius: f32, m: Material) -> Shape {
+    Shape::Sphere(Sphere {
+        center,
+        radius,
+        surface: Surface::Uniform(m),
+    })
+}
+
+#[test]
+fn ray_starting_inside_glass_exits_with_indices_swapped() {
+    let glass = Material {
+        tt: Attenuation::None,
+        ..Material::glass()
+    };
+    let scene = ListScene {
+        shapes: vec![glass_sphere(Vec3::ZERO, 1.0, glass)],
+        lights: vec![],
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::WHITE),
+    };
+    let tracer = Tracer::new(Settings {
+        max_depth: 1,
+        epsilon: 0.0,
+        ..Settings::default()
+    })
+    .unwrap();
+    let origin = Vec3::new(0.0, 0.4, 0.0);
+    let mut tree = RayTree::new();
+    tracer
+        .trace_with(&scene, origin, Vec3::X, &mut tree)
+        .unwrap();
+    let t = tree
+        .nodes
+        .iter()
+        .find(|n| n.kind == RayKind::Transmission && n.parent == Some(0))
+        .expect("the root's transmitted ray");
+    let p = tree.nodes[0].point.unwrap();
+    let n_out = p.normalize();
+    // Inside → outside: η_i = 1.52 (glass), η_t = air. Snell: 1.52 sin θi = 1.00029 sin θt.
+    let sin_i = n_out.cross(Vec3::X).length();
+    let sin_t = n_out.cross(t.direction).length();
+    assert!(
+        (1.52 * sin_i - hall::ior::AIR * sin_t).abs() < 1e-5,
+        "{sin_i} {sin_t}"
+    );
+    assert!(
+        t.direction.dot(n_out) > 0.0,
+        "the transmitted ray leaves the sphere"
+    );
+    // Past the critical angle from inside there is no transmitted ray: TIR sends it all back.
+    let origin = Vec3::new(0.0, 0.8, 0.0);
+    let mut tree = RayTree::new();
+    let tr = tracer
+        .trace_with(&scene, origin, Vec3::X, &mut tree)
+        .unwrap();
+    assert_eq!(tr.counters.transmission, 0);
+    assert_eq!(tr.counters.reflection, 1);
+    let r = tree
+        .nodes
+        .iter()
+        .find(|n| n.kind == RayKind::Reflection && n.parent == Some(0))
+        .unwrap();
+    assert_eq!(r.weight, Rgb::WHITE, "TIR reflects everything");
+}
+
+#[test]
+fn nested_dielectrics_use_the_surrounding_medium() {
+    // A glass sphere inside a water sphere. A ray through both, off-axis: when it leaves the
+    // glass it enters water (1.33), not air.
+    let water = Material {
+        tt: Attenuation::None,
+        ..Material::water()
+    };
+    let glass = Material {
+        tt: Attenuation::None,
+        ..Material::glass()
+    };
+    let scene = ListScene {
+        shapes: vec![
+            glass_sphere(Vec3::ZERO, 2.0, water),
+            glass_sphere(Vec3::ZERO, 1.0, glass),
+        ],
+        lights: vec![],
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::WHITE),
+    };
+    let tracer = Tracer::new(Settings {
+        max_depth: 4,
+        epsilon: 0.0,
+        ..Settings::default()
+    })
+    .unwrap();
+    let mut tree = RayTree::new();
+    tracer
+        .trace_with(&scene, Vec3::new(-5.0, 0.3, 0.0), Vec3::X, &mut tree)
+        .unwrap();
+    // Follow the chain of transmitted rays from the root: into water, into glass, out of glass.
+    let mut chain = Vec::new();
+    let mut at = 0;
+    while let Some(i) = tree
+        .nodes
+        .iter()
+        .position(|n| n.kind == RayKind::Transmission && n.parent == Some(at))
+    {
+        chain.push(&tree.nodes[i]);
+        at = i;
+    }
+    assert!(
+        chain.len() >= 3,
+        "{} transmitted rays in the chain",
+        chain.len()
+    );
+    let exit_glass = chain[2];
+    let parent = &tree.nodes[exit_glass.parent.unwrap()];
+    assert_eq!(parent.outcome, Outcome::Hit);
+    let p = parent.point.unwrap();
+    assert!(
+        (p.length() - 1.0).abs() < 1e-4,
+        "the glass exit is on the inner sphere"
+    );
+    let n_out = p.normalize();
+    let sin_i = n_out.cross(parent.direction).length();
+    let sin_t = n_out.cross(exit_glass.direction).length();
+    assert!(
+        (1.52 * sin_i - 1.33 * sin_t).abs() < 1e-5,
+        "glass → water: {sin_i} {sin_t}"
+    );
+}
