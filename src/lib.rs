@@ -72,3 +72,8 @@ pub use trace::{
     Bottom, Counters, HallShader, Hit, Medium, PhongShader, Ray, Scene, Settings, Shader, Trace,
     TraceError, Tracer,
 };
+
+/// The README's examples, compiled and run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -34,7 +34,8 @@ pub struct TreeNode {
     /// Its depth (the primary ray is 0).
     pub depth: u32,
     /// Its weight: the product of the weights along its path, including the attenuation of its
-    /// own segment once it hit.
+    /// own segment once it hit (so it may be below the ε it was tested against before it was
+    /// cast).
     pub weight: Rgb,
     /// Where the ray started.
     pub origin: Vec3,
@@ -232,7 +233,7 @@ impl RayTree {
     /// swatch of the color it adds.
     #[must_use]
     pub fn to_svg(&self) -> String {
-        const BOX_W: f32 = 300.0;
+        const BOX_W: f32 = 380.0;
         const LINE_H: f32 = 14.0;
         const GAP_X: f32 = 20.0;
         const GAP_Y: f32 = 40.0;

@@ -546,7 +546,7 @@ pub fn default_scene(scale: f32) -> (ListScene, Camera) {
         sky: Sky {
             horizon: Rgb::new(0.55, 0.65, 0.8),
             zenith: Rgb::new(0.12, 0.25, 0.6),
-            ground: Rgb::new(0.3, 0.36, 0.46),
+            ground: Rgb::new(0.45, 0.53, 0.66),
         },
     };
     let camera = Camera::look_at(

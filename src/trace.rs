@@ -12,7 +12,9 @@
 //! [`MAX_DEPTH_CAP`], so no host setting exhausts the stack (the tree recurses once per level).
 //!
 //! **ε termination.** A branch is traced only if its weight (the largest channel of the product
-//! of the weights along its path, attenuation included) is above zero and at least ε. A cut
+//! of the weights along its path, including the attenuation of every segment already travelled,
+//! but not of the segment it is about to travel, whose length is not known yet) is above zero
+//! and at least ε. A cut
 //! branch returns the [`Bottom`] answer instead. Each cut branch loses at most its weight times
 //! the largest radiance a branch can return in the scene, so a tree cut at ε differs from the
 //! full tree by at most (number of cut branches) · ε · L_max, and by at most the sum of the cut
