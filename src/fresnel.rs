@@ -166,11 +166,24 @@ impl Complex {
         )
     }
     /// Principal square root.
+    ///
+    /// The larger part comes from sqrt((|z| ± re)/2) without cancellation; the smaller one from
+    /// im = 2·re_part·im_part, since (|z| ∓ re)/2 cancels catastrophically when z is nearly real.
     fn sqrt(self) -> Self {
         let r = self.norm2().sqrt();
-        let re = (0.5 * (r + self.re)).max(0.0).sqrt();
-        let im = (0.5 * (r - self.re)).max(0.0).sqrt();
-        Self::new(re, if self.im < 0.0 { -im } else { im })
+        if self.re >= 0.0 {
+            let re = (0.5 * (r + self.re)).max(0.0).sqrt();
+            let im = if re > 0.0 { self.im / (2.0 * re) } else { 0.0 };
+            Self::new(re, im)
+        } else {
+            let im = (0.5 * (r - self.re)).max(0.0).sqrt();
+            let re = if im > 0.0 {
+                self.im.abs() / (2.0 * im)
+            } else {
+                0.0
+            };
+            Self::new(re, if self.im < 0.0 { -im } else { im })
+        }
     }
 }
 
