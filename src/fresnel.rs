@@ -59,7 +59,9 @@ pub fn fresnel_dielectric(cos_i: f32, eta_i: f32, eta_t: f32) -> f32 {
 #[inline]
 #[must_use]
 pub fn fresnel_schlick(cos_i: f32, f0: f32) -> f32 {
-    let m = 1.0 - cos_i.abs().min(1.0);
+    // Clamp to 1 without `min`, which would turn NaN into 1.
+    let c = cos_i.abs();
+    let m = 1.0 - if c > 1.0 { 1.0 } else { c };
     let m2 = m * m;
     f0 + (1.0 - f0) * (m2 * m2 * m)
 }
@@ -91,7 +93,9 @@ pub fn fresnel_schlick_dielectric(cos_i: f32, eta_i: f32, eta_t: f32) -> f32 {
     if eta_i == eta_t {
         return if cos_i.is_nan() { f32::NAN } else { 0.0 };
     }
-    let c = cos_i.abs().min(1.0);
+    // Clamp to 1 without `min`, which would turn NaN into 1 (NaN goes on to give NaN).
+    let c = cos_i.abs();
+    let c = if c > 1.0 { 1.0 } else { c };
     let f0 = f0_from_indices(eta_i, eta_t);
     if eta_i <= eta_t {
         return fresnel_schlick(c, f0);
@@ -108,22 +112,37 @@ pub fn fresnel_schlick_dielectric(cos_i: f32, eta_i: f32, eta_t: f32) -> f32 {
 ///
 /// This is pbrt-v4's `FrComplex`: the dielectric formula with complex η, so it reduces to
 /// [`fresnel_dielectric`] when `k = 0`. At normal incidence F = ((η−1)² + κ²)/((η+1)² + κ²) with
-/// η, κ relative to `eta_i`. Conductors are lit from outside only: `|cos_i|` is used, clamped to
-/// 1. Invalid input (`eta_i` or `eta` not positive and finite, `k` negative or not finite): 1.
+/// η, κ relative to `eta_i`. Conductors are lit from outside only: `|cos_i|` is used, clamped
+/// to 1. Invalid input (`eta_i` or `eta` not positive and finite, `k` negative or not finite): 1.
+/// A relative index |η + iκ| above 1e18 (where f32 products of it overflow), or so small that
+/// sin²θ_t overflows: 1, the limit (for |η| > 1e18 the true value is within f32 resolution of 1
+/// for every cosine above about 1e9/|η|). NaN `cos_i`: NaN.
 #[must_use]
 pub fn fresnel_conductor(cos_i: f32, eta_i: f32, eta: f32, k: f32) -> f32 {
     if !(valid_index(eta_i) && valid_index(eta) && k >= 0.0 && k.is_finite()) {
         return 1.0;
     }
-    let c = cos_i.abs().min(1.0);
+    // Clamp to 1 without `min`, which would turn NaN into 1.
+    let c = cos_i.abs();
+    let c = if c > 1.0 { 1.0 } else { c };
     let e = Complex::new(eta / eta_i, k / eta_i);
+    if !(e.re.hypot(e.im) <= 1e18) || (e.re == 0.0 && e.im == 0.0) {
+        return if c.is_nan() { f32::NAN } else { 1.0 };
+    }
     let sin2_i = (1.0 - c) * (1.0 + c);
-    let sin2_t = Complex::real(sin2_i).div(e.mul(e));
+    // sin²θ_i/η² as two divisions by η: η² itself overflows for |η| above 1.8e19.
+    let sin2_t = Complex::real(sin2_i).div(e).div(e);
+    if !(sin2_t.re.is_finite() && sin2_t.im.is_finite()) {
+        // |η| so small that sin²θ_t overflows: an evanescent wave, total reflection.
+        return if c.is_nan() { f32::NAN } else { 1.0 };
+    }
     let cos_t = Complex::real(1.0).sub(sin2_t).sqrt();
     let ci = Complex::real(c);
     let r_par = e.mul(ci).sub(cos_t).div(e.mul(ci).add(cos_t));
     let r_perp = ci.sub(e.mul(cos_t)).div(ci.add(e.mul(cos_t)));
-    0.5 * (r_par.norm2() + r_perp.norm2())
+    let f = 0.5 * (r_par.norm2() + r_perp.norm2());
+    // Rounding can leave |r|² an ulp or two above 1; 1 − F must stay ≥ 0 (NaN passes).
+    if f > 1.0 { 1.0 } else { f }
 }
 
 /// Minimal complex arithmetic for [`fresnel_conductor`].
@@ -155,22 +174,36 @@ impl Complex {
     fn norm2(self) -> f32 {
         self.re * self.re + self.im * self.im
     }
+    /// Smith's division: no |o|², which overflows long before `o` does.
     fn div(self, o: Self) -> Self {
-        let d = o.norm2();
-        if d == 0.0 {
+        if o.re == 0.0 && o.im == 0.0 {
             return Self::real(1.0);
         }
-        Self::new(
-            (self.re * o.re + self.im * o.im) / d,
-            (self.im * o.re - self.re * o.im) / d,
-        )
+        if o.re.abs() >= o.im.abs() {
+            let r = o.im / o.re;
+            let d = o.re + o.im * r;
+            Self::new((self.re + self.im * r) / d, (self.im - self.re * r) / d)
+        } else {
+            let r = o.re / o.im;
+            let d = o.re * r + o.im;
+            Self::new((self.re * r + self.im) / d, (self.im * r - self.re) / d)
+        }
     }
-    /// Principal square root.
+    /// Principal square root, without cancellation: the larger part comes from
+    /// sqrt((|z| + |re|)/2) and the smaller from im over twice it (the naive
+    /// sqrt((|z| − |re|)/2) loses every digit when z is nearly a negative real, as
+    /// 1 − sin²θ_t is for a low-loss conductor past its critical angle).
     fn sqrt(self) -> Self {
-        let r = self.norm2().sqrt();
-        let re = (0.5 * (r + self.re)).max(0.0).sqrt();
-        let im = (0.5 * (r - self.re)).max(0.0).sqrt();
-        Self::new(re, if self.im < 0.0 { -im } else { im })
+        if self.re == 0.0 && self.im == 0.0 {
+            return Self::real(0.0);
+        }
+        let t = (0.5 * (self.re.hypot(self.im) + self.re.abs())).sqrt();
+        let small = self.im.abs() / (2.0 * t);
+        if self.re >= 0.0 {
+            Self::new(t, if self.im < 0.0 { -small } else { small })
+        } else {
+            Self::new(small, if self.im < 0.0 { -t } else { t })
+        }
     }
 }
 

@@ -77,7 +77,8 @@ pub fn reflect(v: Vec3, n: Vec3) -> Vec3 {
 /// `None` also for NaN input (the comparison fails).
 #[inline]
 pub(crate) fn cos_transmitted(cos_i: f32, eta: f32) -> Option<f32> {
-    let c = cos_i.min(1.0);
+    // Clamp to 1 without `min`, which would turn NaN into 1.
+    let c = if cos_i > 1.0 { 1.0 } else { cos_i };
     // 1 − c² as (1 − c)(1 + c): exact near normal incidence, never negative for c ≤ 1.
     let sin2_i = (1.0 - c) * (1.0 + c);
     let sin2_t = eta * eta * sin2_i;
@@ -117,7 +118,11 @@ pub fn refract(v: Vec3, n: Vec3, eta_i: f32, eta_t: f32) -> Option<Vec3> {
         return None;
     }
     if eta_i == eta_t {
-        return if v.is_finite() { Some(-v) } else { None };
+        return if v.is_finite() && n.is_finite() {
+            Some(-v)
+        } else {
+            None
+        };
     }
     let mut cos_i = n.dot(v);
     let mut n = n;

@@ -1,0 +1,675 @@
+//! Physics identities of the model as proptest properties.
+//!
+//! Every property runs at least 4096 cases over wide ranges. Directions are drawn by their
+//! cosine to the normal (uniform, log-uniform down to 1e-7, and the exact values 0 and ±1), on
+//! both sides of the surface, so grazing geometry is sampled on purpose rather than by luck.
+//! Convention (DESIGN.md): every direction points away from the surface.
+//!
+//! Tolerances are stated in units of `EPS` = f32::EPSILON (2⁻²³, two rounding errors).
+
+use glam::Vec3;
+use hall::fresnel::{f0_from_indices, fresnel_dielectric, fresnel_schlick_dielectric};
+use hall::shading::{self, LightTerms};
+use hall::{
+    Attenuation, Fresnel, LightSample, Material, Rgb, ShadingGeometry, SpecularLobe,
+    TransmissionLobe, half_vector, reflect, refract, transmission_half_vector,
+};
+use proptest::prelude::*;
+
+const EPS: f32 = f32::EPSILON;
+const CASES: u32 = 4096;
+
+fn config() -> ProptestConfig {
+    ProptestConfig::with_cases(CASES)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Strategies
+
+/// A cosine in [−1, 1]: uniform, log-uniform in magnitude down to 1e-7 (grazing) with either
+/// sign, near ±1 (normal incidence), and the exact values 0, ±1.
+fn cosine() -> impl Strategy<Value = f32> {
+    prop_oneof![
+        4 => -1.0f32..=1.0,
+        3 => (-7.0f32..0.0, any::<bool>()).prop_map(|(e, neg)| {
+            let c = 10f32.powf(e);
+            if neg { -c } else { c }
+        }),
+        1 => (-7.0f32..-1.0, any::<bool>()).prop_map(|(e, neg)| {
+            let c = 1.0 - 10f32.powf(e);
+            if neg { -c } else { c }
+        }),
+        1 => prop_oneof![Just(0.0f32), Just(1.0f32), Just(-1.0f32)],
+    ]
+}
+
+/// A positive cosine in (0, 1], same emphasis on grazing.
+fn positive_cosine() -> impl Strategy<Value = f32> {
+    cosine()
+        .prop_map(|c| c.abs())
+        .prop_filter("non-zero", |c| *c > 0.0)
+}
+
+/// A unit vector, uniform on the sphere.
+fn unit() -> impl Strategy<Value = Vec3> {
+    (-1.0f32..=1.0, 0.0f32..core::f32::consts::TAU).prop_map(|(z, phi)| {
+        let s = ((1.0 - z) * (1.0 + z)).max(0.0).sqrt();
+        Vec3::new(s * phi.cos(), s * phi.sin(), z).normalize()
+    })
+}
+
+/// A unit normal: often exactly +Z (so that N·V is exactly the sampled cosine), otherwise
+/// random.
+fn normal() -> impl Strategy<Value = Vec3> {
+    prop_oneof![1 => Just(Vec3::Z), 3 => unit()]
+}
+
+/// The direction with cosine `c` to `n` at azimuth `phi`.
+fn around(n: Vec3, c: f32, phi: f32) -> Vec3 {
+    let s = ((1.0 - c) * (1.0 + c)).max(0.0).sqrt();
+    let (t, b) = n.any_orthonormal_pair();
+    c * n + s * (phi.cos() * t + phi.sin() * b)
+}
+
+/// A normal and a direction at a sampled cosine to it (either side).
+fn normal_and_dir() -> impl Strategy<Value = (Vec3, Vec3)> {
+    (normal(), cosine(), 0.0f32..core::f32::consts::TAU)
+        .prop_map(|(n, c, phi)| (n, around(n, c, phi)))
+}
+
+/// A refractive index: the lecture's table and a continuous range, including 1 exactly.
+fn eta() -> impl Strategy<Value = f32> {
+    prop_oneof![
+        3 => 1.0f32..3.0,
+        1 => prop_oneof![
+            Just(1.0f32),
+            Just(hall::ior::AIR),
+            Just(hall::ior::WATER),
+            Just(hall::ior::GLASS),
+            Just(hall::ior::DIAMOND),
+        ],
+    ]
+}
+
+fn unit_interval() -> impl Strategy<Value = f32> {
+    prop_oneof![4 => 0.0f32..=1.0, 1 => Just(0.0f32), 1 => Just(1.0f32)]
+}
+
+/// A color with every channel in [0, 1].
+fn color01() -> impl Strategy<Value = Rgb> {
+    (unit_interval(), unit_interval(), unit_interval()).prop_map(|(r, g, b)| Rgb::new(r, g, b))
+}
+
+/// An intensity: channels in [0, 10].
+fn intensity() -> impl Strategy<Value = Rgb> {
+    (0.0f32..10.0, 0.0f32..10.0, 0.0f32..10.0).prop_map(|(r, g, b)| Rgb::new(r, g, b))
+}
+
+/// A specular exponent: 0, moderate, huge (1e6, f32::MAX) and infinite.
+fn exponent() -> impl Strategy<Value = f32> {
+    prop_oneof![
+        1 => Just(0.0f32),
+        3 => 0.0f32..10.0,
+        3 => 0.0f32..2000.0,
+        1 => prop_oneof![Just(1e6f32), Just(f32::MAX), Just(f32::INFINITY)],
+    ]
+}
+
+/// Every Fresnel choice, with colors in [0, 1] and plausible conductor indices.
+fn fresnel_choice() -> impl Strategy<Value = Fresnel> {
+    let rgb = |lo: f32, hi: f32| (lo..hi, lo..hi, lo..hi).prop_map(|(r, g, b)| Rgb::new(r, g, b));
+    prop_oneof![
+        color01().prop_map(Fresnel::Constant),
+        Just(Fresnel::Schlick),
+        color01().prop_map(Fresnel::SchlickF0),
+        Just(Fresnel::Dielectric),
+        (rgb(0.05, 5.0), rgb(0.0, 10.0)).prop_map(|(eta, k)| Fresnel::Conductor { eta, k }),
+        // Low-loss conductors below index 1 (past their critical angle 1 − sin²θ_t is nearly a
+        // negative real, where a naive complex sqrt cancels).
+        (rgb(0.05, 1.0), rgb(0.0, 1e-3)).prop_map(|(eta, k)| Fresnel::Conductor { eta, k }),
+    ]
+}
+
+/// A material with kdr + ksr ≤ 1, kst ≤ 1 and every color ≤ 1: physically bounded.
+fn bounded_material() -> impl Strategy<Value = Material> {
+    (
+        (unit_interval(), unit_interval(), unit_interval()),
+        (fresnel_choice(), fresnel_choice(), color01()),
+        (exponent(), exponent(), eta()),
+        (any::<bool>(), any::<bool>()),
+    )
+        .prop_map(
+            |((kdr, frac, kst), (fsr, fst, fdr), (n, n_t, ior), (phong, phong_t))| Material {
+                kdr,
+                // kdr + ksr ≤ 1 (up to one rounding of 1 − kdr).
+                ksr: (1.0 - kdr) * frac,
+                kst,
+                fsr,
+                fst,
+                fdr,
+                n,
+                n_t,
+                ior,
+                tr: Attenuation::None,
+                tt: Attenuation::None,
+                specular_lobe: if phong {
+                    SpecularLobe::Phong
+                } else {
+                    SpecularLobe::HalfVector
+                },
+                transmission_lobe: if phong_t {
+                    TransmissionLobe::Phong
+                } else {
+                    TransmissionLobe::HalfVector
+                },
+            },
+        )
+}
+
+/// A shading geometry with N facing the viewer (built with `ShadingGeometry::facing` from an
+/// outward normal and a viewer on either side), and a light direction on either side.
+fn geometry_and_light() -> impl Strategy<Value = (ShadingGeometry, Vec3)> {
+    (
+        normal_and_dir(),
+        cosine(),
+        0.0f32..core::f32::consts::TAU,
+        eta(),
+        eta(),
+    )
+        .prop_map(|((n, v), cl, phi, outside, inside)| {
+            let g = ShadingGeometry::facing(v, n, outside, inside);
+            (g, around(g.n, cl, phi))
+        })
+}
+
+fn sample(l: Vec3, intensity: Rgb) -> LightSample {
+    LightSample {
+        l,
+        distance: 1.0,
+        intensity,
+    }
+}
+
+fn channels(c: Rgb) -> [f32; 3] {
+    c.to_array()
+}
+
+fn assert_rgb_close(a: Rgb, b: Rgb, tol: f32, what: &str) -> Result<(), TestCaseError> {
+    for (x, y) in channels(a).into_iter().zip(channels(b)) {
+        prop_assert!(
+            (x - y).abs() <= tol * (1.0 + x.abs().max(y.abs())),
+            "{what}: {a:?} vs {b:?}"
+        );
+    }
+    Ok(())
+}
+
+/// |det[a, b, c]|, normalized by the lengths: 0 when the three are coplanar.
+fn coplanarity(a: Vec3, b: Vec3, c: Vec3) -> f32 {
+    a.dot(b.cross(c)).abs() / (a.length() * b.length() * c.length()).max(f32::MIN_POSITIVE)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reflection
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// |R| = |V| and R·N = V·N (the same angle to N, on the same side), for V on either side.
+    #[test]
+    fn reflect_preserves_length_and_angle_to_normal_on_both_sides(
+        (n, v) in normal_and_dir(),
+        scale in prop_oneof![Just(1.0f32), 1e-3f32..1e3],
+    ) {
+        let v = v * scale;
+        let r = reflect(v, n);
+        prop_assert!(r.is_finite());
+        // R = 2(N·V)N − V: each component has an error of a few ulps of |V|.
+        prop_assert!((r.length() - v.length()).abs() <= 8.0 * EPS * v.length(), "{r} {v}");
+        prop_assert!((r.dot(n) - v.dot(n)).abs() <= 8.0 * EPS * v.length(), "{r} {v} {n}");
+    }
+
+    /// reflect(reflect(V, N), N) = V.
+    #[test]
+    fn reflect_is_an_involution((n, v) in normal_and_dir()) {
+        let back = reflect(reflect(v, n), n);
+        prop_assert!((back - v).length() <= 16.0 * EPS, "{v} -> {back}");
+    }
+
+    /// R, N and V are coplanar: det[R, N, V] = 0, and R's tangential part is −V's.
+    #[test]
+    fn reflected_ray_is_coplanar_with_normal_and_view((n, v) in normal_and_dir()) {
+        let r = reflect(v, n);
+        prop_assert!(coplanarity(r, n, v) <= 16.0 * EPS, "{r} {n} {v}");
+        let tangential = |x: Vec3| x - x.dot(n) * n;
+        prop_assert!((tangential(r) + tangential(v)).length() <= 16.0 * EPS);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Snell transmission
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// η_i sin θ_i = η_t sin θ_t; T is unit, on the far side of the surface from V, and in
+    /// the plane of N and V with its tangential part along −V's.
+    #[test]
+    fn refract_obeys_snell_law_and_lands_unit_on_the_far_side(
+        (n, v) in normal_and_dir(),
+        eta_i in eta(),
+        eta_t in eta(),
+    ) {
+        let cos_v = n.dot(v);
+        prop_assume!(cos_v != 0.0); // exactly tangent: no side to leave from
+        let Some(t) = refract(v, n, eta_i, eta_t) else {
+            // Only total internal reflection may return None: it needs a denser incident side.
+            prop_assert!(eta_i > eta_t, "None without TIR: {v} {n} {eta_i} {eta_t}");
+            let sin2_t = f64::from(eta_i / eta_t).powi(2) * (1.0 - f64::from(cos_v).powi(2));
+            prop_assert!(sin2_t >= 1.0 - 1e-5, "None well inside the critical angle: {sin2_t}");
+            return Ok(());
+        };
+        prop_assert!(t.is_finite());
+        let eta_max = eta_i.max(eta_t);
+        prop_assert!((t.length() - 1.0).abs() <= 16.0 * EPS * eta_max, "|T| = {}", t.length());
+        let sin_i = v.cross(n).length();
+        let sin_t = t.cross(n).length();
+        prop_assert!(
+            (eta_i * sin_i - eta_t * sin_t).abs() <= 32.0 * EPS * eta_max,
+            "Snell: {} vs {}", eta_i * sin_i, eta_t * sin_t
+        );
+        // Far side: T·N has the opposite sign to V·N.
+        prop_assert!(t.dot(n) * cos_v.signum() < 0.0, "T {t} on V's side; V·N = {cos_v}");
+        prop_assert!(coplanarity(t, n, v) <= 64.0 * EPS * eta_max);
+        let tangential = |x: Vec3| x - x.dot(n) * n;
+        // Anti-parallel tangential parts (at normal incidence both are rounding noise of ~ε).
+        prop_assert!(tangential(t).dot(tangential(v)) <= 64.0 * EPS * EPS * eta_max);
+    }
+
+    /// TIR exactly past the critical angle and never before it: refract's None agrees with the
+    /// exact (f64) predicate sin²θ_t = (η_i/η_t)²(1 − cos²θ_i) ≥ 1 everywhere outside a band of
+    /// 8 ulps around 1 (the f32 predicate carries about 2 ulps of rounding). Cosines are drawn
+    /// to land within ±2000 ulps of the critical one half of the time.
+    #[test]
+    fn refract_reports_tir_exactly_past_the_critical_angle(
+        eta_t in 1.0f32..2.0,
+        ratio in 1.0001f32..2.5,
+        near in any::<bool>(),
+        k in -2000i32..=2000,
+        c_uniform in 0.0f32..=1.0,
+        phi in 0.0f32..core::f32::consts::TAU,
+        back in any::<bool>(),
+    ) {
+        let eta_i = eta_t * ratio; // light in the denser medium
+        let r64 = f64::from(eta_i) / f64::from(eta_t);
+        let c = if near {
+            // sin²θ_t = 1 + k·ε  ⇒  cos θ_i = sqrt(1 − (1 + kε)/r²).
+            let s2 = (1.0 + f64::from(k) * f64::from(EPS)) / (r64 * r64);
+            (1.0 - s2).max(0.0).sqrt() as f32
+        } else {
+            c_uniform
+        };
+        // n = Z exactly so that refract sees N·V = ±c exactly.
+        let s = ((1.0 - c) * (1.0 + c)).max(0.0).sqrt();
+        let v = Vec3::new(s * phi.cos(), s * phi.sin(), if back { -c } else { c });
+        let sin2_t = r64 * r64 * (1.0 - f64::from(c) * f64::from(c));
+        let t = refract(v, Vec3::Z, eta_i, eta_t);
+        let band = 8.0 * f64::from(EPS);
+        if sin2_t >= 1.0 + band {
+            prop_assert!(t.is_none(), "no TIR past the critical angle: c = {c}, sin²t = {sin2_t}");
+        } else if sin2_t <= 1.0 - band {
+            prop_assert!(t.is_some(), "TIR before the critical angle: c = {c}, sin²t = {sin2_t}");
+        }
+        // Everywhere, in the band too, Fresnel is 1 exactly when refract says TIR.
+        prop_assert_eq!(t.is_none(), fresnel_dielectric(v.z, eta_i, eta_t) == 1.0);
+    }
+
+    /// The critical sine sin θ_c = η_t/η_i: TIR a few ulps past it, transmission a few ulps
+    /// before it (v built from the sine, as a renderer tilting a ray would).
+    #[test]
+    fn refract_switches_to_tir_within_a_few_ulps_of_the_critical_sine(
+        eta_t in 1.0f32..2.0,
+        ratio in 1.05f32..2.5,
+        ulps in 8i32..64,
+    ) {
+        let eta_i = eta_t * ratio;
+        let sin_c = f64::from(eta_t) / f64::from(eta_i);
+        let step = f64::from(ulps) * f64::from(EPS);
+        for (sin, tir) in [(sin_c * (1.0 - step), false), (sin_c * (1.0 + step), true)] {
+            let v = Vec3::new(sin as f32, 0.0, (1.0 - sin * sin).sqrt() as f32);
+            let got = refract(v, Vec3::Z, eta_i, eta_t);
+            prop_assert_eq!(got.is_none(), tir, "sin = {} (critical {}), ulps {}", sin, sin_c, ulps);
+        }
+    }
+
+    /// Transmitting and transmitting back returns V:
+    /// refract(refract(V, N, a, b), N, b, a) ≈ V, outside the grazing band
+    /// |cos θ_i| < 3e-3 or |cos θ_t| < 3e-3. (Inside it the return trip meets the interface
+    /// within cos² ≈ 75 ε of the critical angle, where f32 cannot tell transmission from TIR.)
+    /// The second refraction recomputes the normal component from sqrt(1 − sin²), whose
+    /// rounding of ~ε is divided by the cosine, so
+    ///   |V' − V| ≤ 16 ε · ρ · (1 + 1/|cos θ_i| + 1/|cos θ_t|),   ρ = max(a/b, b/a).
+    #[test]
+    fn refract_there_and_back_returns_the_view_direction(
+        n in normal(),
+        // Cosines pushed out of the grazing band (those inside it land just past its edge).
+        c in cosine().prop_map(|c| if c.abs() < 3.1e-3 { (3.1e-3 + c.abs()).copysign(c) } else { c }),
+        phi in 0.0f32..core::f32::consts::TAU,
+        a in eta(),
+        b in eta(),
+    ) {
+        let v = around(n, c, phi);
+        let cos_i = n.dot(v).abs();
+        prop_assume!(cos_i >= 3e-3);
+        let Some(t) = refract(v, n, a, b) else { return Ok(()); };
+        let cos_t = n.dot(t).abs();
+        prop_assume!(cos_t >= 3e-3);
+        let back = refract(t, n, b, a);
+        prop_assert!(back.is_some(), "the reverse path hit TIR: v {v} t {t}");
+        let back = back.unwrap();
+        let rho = (a / b).max(b / a);
+        let tol = 16.0 * EPS * rho * (1.0 + 1.0 / cos_i + 1.0 / cos_t);
+        prop_assert!((back - v).length() <= tol, "{v} -> {t} -> {back}: {} > {tol}",
+            (back - v).length());
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Half vectors
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// H makes equal angles with L and V and lies in their plane. Near L = −V the sum L + V is
+    /// short and its direction carries an error of about ε/|L + V|, hence the tolerance.
+    #[test]
+    fn half_vector_bisects_light_and_view_in_their_plane(v in unit(), l in unit()) {
+        let h = half_vector(v, l);
+        let sum = (v + l).length();
+        if h == Vec3::ZERO {
+            prop_assert!(sum <= 1e-6, "zero H for a non-degenerate pair: |L+V| = {sum}");
+            return Ok(());
+        }
+        prop_assert!((h.length() - 1.0).abs() <= 4.0 * EPS);
+        let tol = 8.0 * EPS * (1.0 + 1.0 / sum);
+        prop_assert!((h.dot(l) - h.dot(v)).abs() <= tol, "{} vs {}", h.dot(l), h.dot(v));
+        prop_assert!(h.dot(l) >= -tol, "H on the wrong side of L");
+        prop_assert!(coplanarity(h, l, v) <= tol);
+    }
+
+    /// N·H is symmetric in L and V, exactly (the sum commutes).
+    #[test]
+    fn n_dot_h_is_symmetric_in_light_and_view(n in unit(), v in unit(), l in unit()) {
+        prop_assert_eq!(n.dot(half_vector(v, l)).to_bits(), n.dot(half_vector(l, v)).to_bits());
+    }
+
+    /// −N·H' = 1 when L is the refracted view ray (l = refract(v, n, η_v, η_l)), for β = η_l/η_v
+    /// above and below 1. H' = normalize(η_v V + η_l L): at the peak the tangential parts cancel
+    /// and the sum has length ≥ |η_v − η_l|; a rounding error δ in its tangential part tilts it
+    /// by δ/|η_v − η_l|, with δ ≈ 16 ε·η_max·(1 + 1/|cos θ_l|) (the 1/cos from L's own normal
+    /// component near grazing). A tilt φ lowers −N·H' by φ²/2, so
+    ///   1 − (−N·H') ≤ 4ε + ½·(16 ε η_max (1 + 1/|cos θ_l|) / |η_v − η_l|)².
+    #[test]
+    fn transmission_half_vector_is_minus_n_on_the_refracted_view_ray(
+        n in normal(),
+        c in positive_cosine(),
+        phi in 0.0f32..core::f32::consts::TAU,
+        eta_v in 1.0f32..2.5,
+        beta in prop_oneof![1.01f32..2.5, 0.4f32..0.99],
+    ) {
+        let v = around(n, c, phi).normalize();
+        let eta_l = eta_v * beta;
+        let Some(l) = refract(v, n, eta_v, eta_l) else { return Ok(()); };
+        let cos_v = n.dot(v);
+        let cos_l = n.dot(l).abs();
+        let h = transmission_half_vector(v, l, eta_v, eta_l);
+        if cos_v < 1e-4 || cos_l < 1e-4 {
+            // The grazing edge: −L·V → min/max, where H' is allowed to vanish.
+            if let Some(h) = h { prop_assert!(h.is_finite()); }
+            return Ok(());
+        }
+        prop_assert!(h.is_some(), "no H' on the refracted ray: v {v} l {l} β {beta}");
+        let h = h.unwrap();
+        prop_assert!((h.length() - 1.0).abs() <= 4.0 * EPS);
+        prop_assert!(h.dot(l) > 0.0 && h.dot(v) < 0.0, "H' not oriented: {h}");
+        let tilt = 16.0 * EPS * eta_v.max(eta_l) * (1.0 + 1.0 / cos_l) / (eta_v - eta_l).abs();
+        let tol = 4.0 * EPS + 0.5 * tilt * tilt;
+        prop_assert!(1.0 - (-n.dot(h)) <= tol, "−N·H' = {} (tol {tol})", -n.dot(h));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lobes and Fresnel
+
+/// A material whose terms are the bare lobes: coefficients 1 and white constant Fresnel.
+fn lobe_material(n: f32, n_t: f32, phong: bool, phong_t: bool) -> Material {
+    Material {
+        ksr: 1.0,
+        kst: 1.0,
+        kdr: 0.0,
+        fsr: Fresnel::Constant(Rgb::WHITE),
+        fst: Fresnel::Constant(Rgb::WHITE),
+        fdr: Rgb::BLACK,
+        n,
+        n_t,
+        specular_lobe: if phong {
+            SpecularLobe::Phong
+        } else {
+            SpecularLobe::HalfVector
+        },
+        transmission_lobe: if phong_t {
+            TransmissionLobe::Phong
+        } else {
+            TransmissionLobe::HalfVector
+        },
+        ..Material::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// Every lobe, both kinds, any exponent (0, moderate, 1e6, f32::MAX, ∞), random geometry:
+    /// the lobe lies in [0, 1] and is never NaN. With k = 1, F = 1 and I = 1 the term *is* the
+    /// lobe.
+    #[test]
+    fn every_lobe_lies_in_unit_interval_for_any_exponent_and_geometry(
+        (g, l) in geometry_and_light(),
+        n in exponent(),
+        n_t in exponent(),
+        phong in any::<bool>(),
+        phong_t in any::<bool>(),
+    ) {
+        let m = lobe_material(n, n_t, phong, phong_t);
+        let t = shading::light_terms(&m, &g, &sample(l, Rgb::WHITE));
+        for lobe in [t.specular_reflection, t.specular_transmission] {
+            for x in channels(lobe) {
+                prop_assert!((0.0..=1.0).contains(&x), "lobe {x} for {g:?} {l}");
+            }
+        }
+        // Reflection only from the viewer's side, transmission only from the far side.
+        let n_dot_l = g.n.dot(l);
+        if n_dot_l <= 0.0 { prop_assert_eq!(t.specular_reflection, Rgb::BLACK); }
+        if n_dot_l >= 0.0 { prop_assert_eq!(t.specular_transmission, Rgb::BLACK); }
+    }
+
+    /// All three light terms, for every Fresnel choice and random geometry, are ≥ 0 and finite.
+    #[test]
+    fn light_terms_are_never_negative_for_any_fresnel_choice(
+        (g, l) in geometry_and_light(),
+        m in bounded_material(),
+        i in intensity(),
+    ) {
+        let t = shading::light_terms(&m, &g, &sample(l, i));
+        for x in [t.specular_reflection, t.specular_transmission, t.diffuse]
+            .into_iter()
+            .flat_map(channels)
+        {
+            prop_assert!(x >= 0.0 && x.is_finite(), "term {x}: {t:?} {m:?} {g:?} {l}");
+        }
+    }
+
+    /// Every Fresnel choice gives a reflectance and a transmittance in [0, 1] at every cosine
+    /// and index pair.
+    #[test]
+    fn fresnel_choices_lie_in_unit_interval(
+        f in fresnel_choice(),
+        c in cosine(),
+        eta_i in eta(),
+        eta_t in eta(),
+    ) {
+        for x in channels(f.reflectance(c, eta_i, eta_t))
+            .into_iter()
+            .chain(channels(f.transmittance(c, eta_i, eta_t)))
+        {
+            prop_assert!((0.0..=1.0).contains(&x), "{f:?} at {c}, {eta_i}→{eta_t}: {x}");
+        }
+    }
+
+    /// Exact dielectric: R + T = 1 at every angle, on both sides, under TIR too.
+    #[test]
+    fn dielectric_reflectance_plus_transmittance_is_one(
+        c in cosine(),
+        eta_i in eta(),
+        eta_t in eta(),
+    ) {
+        let f = Fresnel::Dielectric;
+        let r = f.reflectance(c, eta_i, eta_t);
+        let t = f.transmittance(c, eta_i, eta_t);
+        for (r, t) in channels(r).into_iter().zip(channels(t)) {
+            prop_assert!((0.0..=1.0).contains(&r));
+            prop_assert!((r + t - 1.0).abs() <= EPS, "R {r} + T {t}");
+        }
+        prop_assert_eq!(r.r, fresnel_dielectric(c, eta_i, eta_t));
+    }
+
+    /// Normal incidence: R = ((η1 − η2)/(η1 + η2))², from either side, against f64.
+    #[test]
+    fn dielectric_normal_incidence_matches_f0_formula(eta_1 in eta(), eta_2 in eta()) {
+        let (a, b) = (f64::from(eta_1), f64::from(eta_2));
+        let f0 = ((a - b) / (a + b)).powi(2);
+        for c in [1.0f32, -1.0] {
+            let r = f64::from(fresnel_dielectric(c, eta_1, eta_2));
+            prop_assert!((r - f0).abs() <= 8.0 * f64::from(EPS) * f0.max(1e-7), "{r} vs {f0}");
+        }
+        let from_indices = f64::from(f0_from_indices(eta_1, eta_2));
+        prop_assert!((from_indices - f0).abs() <= 8.0 * f64::from(EPS) * f0.max(1e-7));
+    }
+
+    /// Schlick equals the exact formula at normal incidence (F0) and at grazing incidence (1;
+    /// from the denser side grazing is TIR, 1 for both).
+    #[test]
+    fn schlick_equals_exact_at_normal_and_grazing_incidence(eta_i in eta(), eta_t in eta()) {
+        prop_assume!(eta_i != eta_t);
+        for c in [1.0f32, -1.0] {
+            let s = fresnel_schlick_dielectric(c, eta_i, eta_t);
+            let d = fresnel_dielectric(c, eta_i, eta_t);
+            prop_assert!((s - d).abs() <= 8.0 * EPS * d.max(1e-7), "normal: {s} vs {d}");
+        }
+        for c in [0.0f32, -0.0] {
+            prop_assert_eq!(fresnel_schlick_dielectric(c, eta_i, eta_t), 1.0);
+            prop_assert_eq!(fresnel_dielectric(c, eta_i, eta_t), 1.0);
+            prop_assert_eq!(Fresnel::Schlick.reflectance(c, eta_i, eta_t), Rgb::WHITE);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Energy bounds and bookkeeping
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// With kdr + ksr ≤ 1, kst ≤ 1 and every color ≤ 1, one light never gives back more than
+    /// its intensity, per channel: each term alone (exactly, as a product of factors ≤ 1) and
+    /// their sum (to within the rounding of kdr + ksr ≤ 1, 4 ulps), through light_terms and
+    /// through shade_local with that one light.
+    #[test]
+    fn one_light_never_returns_more_than_its_intensity(
+        (g, l) in geometry_and_light(),
+        m in bounded_material(),
+        i in intensity(),
+    ) {
+        let s = sample(l, i);
+        let lt = shading::light_terms(&m, &g, &s);
+        let local = shading::shade_local(&m, &g, &[s], &[], Rgb::BLACK);
+        let from_local = LightTerms {
+            specular_reflection: local.specular_reflection_lights,
+            specular_transmission: local.specular_transmission_lights,
+            diffuse: local.diffuse_lights,
+        };
+        for t in [lt, from_local] {
+            let sum = t.specular_reflection + t.specular_transmission + t.diffuse;
+            for c in 0..3 {
+                let il = channels(i)[c];
+                for term in [t.specular_reflection, t.specular_transmission, t.diffuse] {
+                    prop_assert!(channels(term)[c] <= il, "{term:?} > {i:?} for {m:?}");
+                }
+                prop_assert!(channels(sum)[c] <= il * (1.0 + 4.0 * EPS), "{sum:?} > {i:?}");
+            }
+        }
+        prop_assert_eq!(local.ambient, Rgb::BLACK);
+    }
+
+    /// The sum functions equal shade_local's three light terms (several lights, any material),
+    /// the two from-surfaces terms of shade_local are black, and its ambient is `ambient`.
+    #[test]
+    fn sums_over_lights_equal_shade_local_terms(
+        g_l in proptest::collection::vec(geometry_and_light(), 1..6),
+        is in proptest::collection::vec(intensity(), 6),
+        m in bounded_material(),
+        ia in intensity(),
+    ) {
+        let g = g_l[0].0;
+        let lights: Vec<LightSample> = g_l
+            .iter()
+            .zip(&is)
+            .map(|((g0, l), i)| {
+                // Re-express each sampled light in g's frame so that all share one geometry.
+                let q = glam::Quat::from_rotation_arc(g0.n, g.n);
+                sample((q * *l).normalize(), *i)
+            })
+            .collect();
+        let t = shading::shade_local(&m, &g, &lights, &[], ia);
+        let tol = 8.0 * EPS * lights.len() as f32;
+        assert_rgb_close(t.specular_reflection_lights,
+            shading::specular_reflection_from_lights(&m, &g, &lights), tol, "specular reflection")?;
+        assert_rgb_close(t.specular_transmission_lights,
+            shading::specular_transmission_from_lights(&m, &g, &lights), tol, "transmission")?;
+        assert_rgb_close(t.diffuse_lights,
+            shading::diffuse_reflection_from_lights(&m, &g, &lights), tol, "diffuse")?;
+        prop_assert_eq!(t.ambient, shading::ambient(&m, ia));
+        prop_assert_eq!(t.specular_reflection_surfaces, Rgb::BLACK);
+        prop_assert_eq!(t.specular_transmission_surfaces, Rgb::BLACK);
+        // And the per-light kernel summed by hand gives the same.
+        let by_hand: Rgb = lights.iter().map(|s| shading::light_terms(&m, &g, s).diffuse).sum();
+        assert_rgb_close(t.diffuse_lights, by_hand, tol, "kernel sum")?;
+    }
+
+    /// Terms::total is the sum of the six terms (here with the from-surfaces terms filled in),
+    /// and to_array/from_array round-trip in the order of NAMES.
+    #[test]
+    fn terms_total_is_the_sum_of_the_six(
+        (g, l) in geometry_and_light(),
+        m in bounded_material(),
+        (i, ia, isr, ist) in (intensity(), intensity(), intensity(), intensity()),
+        (dsr, dst) in (0.0f32..100.0, 0.0f32..100.0),
+    ) {
+        let mut t = shading::shade_local(&m, &g, &[sample(l, i)], &[], ia);
+        t.specular_reflection_surfaces = shading::specular_reflection_from_surfaces(&m, &g, isr, dsr);
+        t.specular_transmission_surfaces =
+            shading::specular_transmission_from_surfaces(&m, &g, ist, dst);
+        let a = t.to_array();
+        let by_hand = a[0] + a[1] + a[2] + a[3] + a[4] + a[5];
+        prop_assert_eq!(t.total(), by_hand);
+        prop_assert_eq!(hall::Terms::from_array(a), t);
+        prop_assert_eq!(a[3], t.specular_reflection_surfaces);
+        prop_assert_eq!(a[5], t.ambient);
+        // Each term is non-negative, so the total bounds each of them.
+        for x in a {
+            for c in 0..3 {
+                prop_assert!(channels(x)[c] >= 0.0 && channels(x)[c] <= channels(t.total())[c]);
+            }
+        }
+    }
+}
