@@ -4,7 +4,8 @@
 //! renderer can take one layer at a time: vector helpers ([`optics`]), Fresnel and attenuation
 //! choices ([`fresnel`], [`attenuation`]), materials and lights ([`material`], [`light`]), and
 //! the shading equation term by term ([`shading`]), and a ray-tree evaluator ([`trace`]) over
-//! any host's geometry through the [`Scene`] trait, with example shapes ([`shapes`]).
+//! any host's geometry through the [`Scene`] trait, with example shapes ([`shapes`]). The C ABI
+//! (`ffi`, feature `capi`) exposes the same layers to C and C++ through `include/hall.h`.
 //!
 //! ## Conventions
 //!
@@ -46,6 +47,8 @@
 
 pub mod attenuation;
 pub mod color;
+#[cfg(feature = "capi")]
+pub mod ffi;
 pub mod fresnel;
 pub mod light;
 pub mod material;

@@ -1,0 +1,47 @@
+//! The committed C header is what cbindgen generates from src/ffi, byte for byte.
+//! `HALL_BLESS=1 cargo test --all-features --test header` rewrites include/hall.h.
+
+use std::path::Path;
+
+#[test]
+fn committed_header_matches_generated() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let config = cbindgen::Config::from_file(dir.join("cbindgen.toml")).expect("cbindgen.toml");
+    let bindings = cbindgen::Builder::new()
+        .with_crate(dir)
+        .with_config(config)
+        .generate()
+        .expect("cbindgen generates the header");
+    let mut generated = Vec::new();
+    bindings.write(&mut generated);
+    let path = dir.join("include/hall.h");
+    if std::env::var_os("HALL_BLESS").is_some() {
+        std::fs::write(&path, &generated).expect("write include/hall.h");
+        return;
+    }
+    let committed = std::fs::read(&path).unwrap_or_default();
+    if committed != generated {
+        let (c, g) = (
+            String::from_utf8_lossy(&committed),
+            String::from_utf8_lossy(&generated),
+        );
+        let first = c.lines().zip(g.lines()).position(|(a, b)| a != b);
+        panic!(
+            "include/hall.h is stale (first difference at line {}); regenerate with \
+             HALL_BLESS=1 cargo test --all-features --test header",
+            first.map_or(c.lines().count().min(g.lines().count()), |i| i) + 1
+        );
+    }
+}
+
+/// The version macros in the header follow Cargo.toml.
+#[test]
+fn header_version_matches_the_crate() {
+    let h = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/hall.h"))
+        .unwrap();
+    let v: Vec<&str> = env!("CARGO_PKG_VERSION").split('.').collect();
+    for (name, value) in ["MAJOR", "MINOR", "PATCH"].iter().zip(v) {
+        let line = format!("#define HALL_VERSION_{name} {value}");
+        assert!(h.contains(&line), "include/hall.h lacks `{line}`");
+    }
+}
