@@ -65,7 +65,7 @@ impl Light {
     #[must_use]
     pub fn directional(direction: Vec3, intensity: Rgb) -> Self {
         Light::Directional {
-            direction: direction.normalize_or_zero(),
+            direction: crate::optics::normalize(direction).unwrap_or(Vec3::ZERO),
             intensity,
         }
     }
@@ -110,7 +110,7 @@ impl Light {
                 direction,
                 intensity,
             } => {
-                let l = direction.try_normalize()?;
+                let l = crate::optics::normalize(direction)?;
                 if !p.is_finite() {
                     return None;
                 }

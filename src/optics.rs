@@ -45,16 +45,33 @@ pub mod ior {
 /// a point and then vanishes.
 pub const INDEX_MATCH_TOLERANCE: f32 = 1e-4;
 
+/// Returns `v` scaled to unit length, or `None` when it is zero or not finite.
+///
+/// Unlike glam's `try_normalize`, this divides by the largest component first, so vectors whose
+/// squared length underflows into the denormals (components below about 1e-19) or overflows
+/// (above about 1e19) still come out unit length instead of off by a large factor or zero.
+#[inline]
+#[must_use]
+pub fn normalize(v: Vec3) -> Option<Vec3> {
+    let m = v.abs().max_element();
+    if !(m > 0.0 && m.is_finite()) {
+        return None;
+    }
+    // max_element may skip a NaN component: the final check catches it.
+    let u = (v / m).normalize();
+    if u.is_finite() { Some(u) } else { None }
+}
+
 /// Returns the half vector H = (L + V)/|L + V| (Blinn's halfway vector).
 ///
 /// `v` points to the viewer and `l` to the light; both should be unit length (otherwise the
 /// result is biased toward the longer one, though still unit). Returns the zero vector when
-/// `l = −v` (no half vector exists), when the sum underflows, or when either input holds NaN or
-/// infinity.
+/// `l = −v` exactly (no half vector exists) or when either input holds NaN or infinity. Tiny
+/// sums are scaled before normalizing, so H is unit even when |L + V|² underflows.
 #[inline]
 #[must_use]
 pub fn half_vector(v: Vec3, l: Vec3) -> Vec3 {
-    (v + l).normalize_or_zero()
+    normalize(v + l).unwrap_or(Vec3::ZERO)
 }
 
 /// Returns the mirror direction R = 2(N·V)N − V.
@@ -171,7 +188,7 @@ pub fn transmission_half_vector(v: Vec3, l: Vec3, eta_v: f32, eta_l: f32) -> Opt
         return None;
     }
     let sum = eta_v * v + eta_l * l;
-    let h = sum.try_normalize()?;
+    let h = normalize(sum)?;
     let h = if eta_l > eta_v { h } else { -h };
     // The facet must separate the two directions: light on its front, viewer on its back. This
     // one test covers "too far off the refracted ray" (−L·V ≤ min/max) and rounding at its edge.

@@ -650,7 +650,7 @@ impl<Sh: Shader> Tracer<Sh> {
         direction: Vec3,
         recorder: &mut R,
     ) -> Result<Trace, TraceError> {
-        let Some(direction) = direction.try_normalize() else {
+        let Some(direction) = crate::optics::normalize(direction) else {
             return Err(TraceError::InvalidRay);
         };
         if !origin.is_finite() {

@@ -411,7 +411,7 @@ fn lights_on_the_far_side_give_no_reflection_terms() {
 #[test]
 fn tiny_and_unnormalized_vectors_give_no_nan() {
     let tiny = Vec3::new(1e-20, -2e-20, 3e-20);
-    // The sum's squared length underflows: H is zero or (nearly) unit, never NaN.
+    // The sum's squared length underflows: H is still unit (zero only for a zero sum), never NaN.
     for (v, l) in [
         (tiny, tiny),
         (tiny, 2.0 * tiny),
@@ -421,9 +421,11 @@ fn tiny_and_unnormalized_vectors_give_no_nan() {
         let h = half_vector(v, l);
         assert!(h == Vec3::ZERO || (h.length() - 1.0).abs() < 1e-3, "{h}");
     }
-    assert_eq!(
-        half_vector(Vec3::splat(1e-23), Vec3::splat(1e-23)),
-        Vec3::ZERO
+    // Tiny but non-zero sums are scaled before normalizing: still exactly the unit direction.
+    let h = half_vector(Vec3::splat(1e-23), Vec3::splat(1e-23));
+    assert!(
+        (h - Vec3::splat(1.0 / 3f32.sqrt())).length() <= 4.0 * EPS,
+        "{h}"
     );
     assert_eq!(half_vector(Vec3::ZERO, Vec3::ZERO), Vec3::ZERO);
     // Unnormalized but finite inputs: H is still unit; R has |V|'s length.

@@ -25,7 +25,7 @@ pub extern "C" fn hall_half_vector(v: hall_vec3, l: hall_vec3) -> hall_vec3 {
 #[unsafe(no_mangle)]
 pub extern "C" fn hall_reflect(v: hall_vec3, n: hall_vec3) -> hall_vec3 {
     guard(hall_vec3::default(), || {
-        let Some(n) = Vec3::from(n).try_normalize() else {
+        let Some(n) = crate::optics::normalize(Vec3::from(n)) else {
             return hall_vec3::default();
         };
         optics::reflect(v.into(), n).into()
@@ -55,8 +55,10 @@ pub unsafe extern "C" fn hall_refract(
         if t_out.is_null() || !t_out.is_aligned() {
             return false;
         }
-        let (Some(v), Some(n)) = (Vec3::from(v).try_normalize(), Vec3::from(n).try_normalize())
-        else {
+        let (Some(v), Some(n)) = (
+            crate::optics::normalize(Vec3::from(v)),
+            crate::optics::normalize(Vec3::from(n)),
+        ) else {
             return false;
         };
         match optics::refract(v, n, eta_i, eta_t) {
@@ -95,8 +97,10 @@ pub unsafe extern "C" fn hall_transmission_half_vector(
         if h_out.is_null() || !h_out.is_aligned() {
             return false;
         }
-        let (Some(v), Some(l)) = (Vec3::from(v).try_normalize(), Vec3::from(l).try_normalize())
-        else {
+        let (Some(v), Some(l)) = (
+            crate::optics::normalize(Vec3::from(v)),
+            crate::optics::normalize(Vec3::from(l)),
+        ) else {
             return false;
         };
         match optics::transmission_half_vector(v, l, eta_v, eta_l) {

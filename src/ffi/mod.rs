@@ -500,7 +500,7 @@ impl TryFrom<&hall_light> for Light {
                 },
             }),
             1 => {
-                let d = v.try_normalize().ok_or(hall_status::InvalidArgument)?;
+                let d = crate::optics::normalize(v).ok_or(hall_status::InvalidArgument)?;
                 Ok(Light::Directional {
                     direction: d,
                     intensity: i,

@@ -143,9 +143,7 @@ impl From<&Terms> for hall_terms {
 }
 
 fn unit(v: hall_vec3) -> Result<Vec3, hall_status> {
-    Vec3::from(v)
-        .try_normalize()
-        .ok_or(hall_status::InvalidArgument)
+    crate::optics::normalize(Vec3::from(v)).ok_or(hall_status::InvalidArgument)
 }
 
 fn index(eta: f32) -> Result<f32, hall_status> {

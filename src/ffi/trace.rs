@@ -382,8 +382,8 @@ impl<'a> CScene<'a> {
         if !point.is_finite() {
             return Err(bad);
         }
-        let ng = Vec3::from(h.geometric_normal).try_normalize().ok_or(bad)?;
-        let ns = Vec3::from(h.shading_normal).try_normalize().ok_or(bad)?;
+        let ng = crate::optics::normalize(Vec3::from(h.geometric_normal)).ok_or(bad)?;
+        let ns = crate::optics::normalize(Vec3::from(h.shading_normal)).ok_or(bad)?;
         let m = self.materials.get(h.material as usize).ok_or(bad)?;
         let material = Material::try_from(m)?;
         Ok(Hit {
