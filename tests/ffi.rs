@@ -102,7 +102,7 @@ const SENTINEL_VEC: hall_vec3 = hall_vec3 {
 };
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(3000))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 6 } else { 3000 }))]
 
     #[test]
     fn vector_helpers_never_panic_and_keep_their_promises(v in any_vec3(), l in any_vec3(), n in any_vec3(), eta_i in any_f32(), eta_t in any_f32(), null in any::<bool>()) {
@@ -309,7 +309,7 @@ fn any_settings() -> impl Strategy<Value = hall_settings> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2000))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 6 } else { 2000 }))]
 
     #[test]
     fn traces_never_panic_and_report_every_failure(

@@ -6,7 +6,7 @@
 //! - Pure helpers return values. Anything that can fail returns a [`hall_status`] and writes
 //!   its results through out-pointers, **only on success**.
 //! - No panic crosses the boundary: every entry point body runs inside one panic guard
-//!   ([`guard`]) and reports [`hall_status::Panic`] (or a documented fallback value).
+//!   (`guard`) and reports [`hall_status::Panic`] (or a documented fallback value).
 //! - Values that C supplies for an enum are taken as `uint32_t` and converted with `TryFrom`:
 //!   an out-of-range Rust enum would be undefined behaviour.
 //! - Null pointers, misaligned pointers, NaN or infinite inputs, counts that do not fit and
