@@ -53,7 +53,9 @@ enum hall_status
   // exponent, index not positive and finite, unknown enum value).
   HALL_STATUS_INVALID_MATERIAL = 3,
   // A scene callback returned an unusable hit: NaN or non-positive distance, a non-finite
-  // point or error bound, a zero or non-finite normal, or a material index past the table.
+  // point, a negative or non-finite error bound, a zero or non-finite normal, a material index
+  // past the table, or a return value other than 0, 1 or negative; or an unusable color: a
+  // NaN, infinite or negative shadow transmittance or background radiance.
   HALL_STATUS_INVALID_HIT = 4,
   // A scene callback reported failure (returned a negative value).
   HALL_STATUS_CALLBACK_FAILED = 5,
@@ -281,16 +283,6 @@ typedef uint32_t hall_shader;
 #endif // __STDC_VERSION__ >= 202311L
 #endif // __cplusplus
 
-// How light fades over distance along a ray segment: the Tr^D and Tt^D factors of the model.
-//
-// Distances are in scene units; `D = ∞` is allowed (a ray that escapes the scene) and gives
-// the limit. A NaN distance gives NaN (a caller bug worth seeing); a negative distance is
-// treated as 0.
-typedef struct Attenuation Attenuation;
-
-// A medium a ray can be inside: its index and the attenuation of segments through it.
-typedef struct Medium Medium;
-
 // A 3-vector of floats: a point (scene units) or a direction.
 typedef struct hall_vec3 {
   // x component.
@@ -476,13 +468,16 @@ typedef int32_t (*hall_intersect_fn)(void *user_data,
 // (end the query there: an any-hit query), white when nothing is in the way, the product of the
 // filters of transmissive occluders otherwise (`hall_shadow_filter` computes a crossing's
 // filter; shadow rays are not refracted). Return 0 on success, a negative value on failure.
-// When NULL, hall walks the ray with the closest-hit callback.
+// Channels above 1 are taken as 1; a NaN, infinite or negative channel stops the trace with
+// `HALL_STATUS_INVALID_HIT`. When NULL, hall walks the ray with the closest-hit callback.
 typedef int32_t (*hall_occlusion_fn)(void *user_data,
                                      const struct hall_ray *ray,
                                      struct hall_rgb *transmittance);
 
 // Background callback (optional): write the radiance of a ray leaving the scene in unit
-// direction `direction` to `*radiance`. When NULL, hall uses the scene's `background` color.
+// direction `direction` to `*radiance` (which holds the scene's `background` color on entry).
+// A NaN, infinite or negative channel stops the trace with `HALL_STATUS_INVALID_HIT`. When
+// NULL, hall uses the scene's `background` color.
 typedef void (*hall_background_fn)(void *user_data,
                                    struct hall_vec3 direction,
                                    struct hall_rgb *radiance);
@@ -711,7 +706,8 @@ struct hall_settings hall_settings_default(void);
 // callback, a NULL table with a non-zero count); `HALL_STATUS_INVALID_ARGUMENT` (bad settings,
 // lights, ambient or background; a ray with a non-finite origin or a zero or non-finite
 // direction); `HALL_STATUS_INVALID_HIT` or `HALL_STATUS_INVALID_MATERIAL` (a callback returned an
-// unusable hit or a hit indexed an invalid material); `HALL_STATUS_CALLBACK_FAILED`.
+// unusable hit, transmittance or radiance, or a hit indexed an invalid material);
+// `HALL_STATUS_CALLBACK_FAILED`.
 // `*out` is written only on success.
 //
 // Thread-safe and re-entrant: hall keeps no state between calls and starts no threads; the
@@ -731,9 +727,10 @@ hall_status hall_trace(const struct hall_settings *settings,
 // others: every ray is traced, a failed ray's result is all zero (black) with its own
 // `status`, and the call returns the status of the first failed ray (`HALL_STATUS_OK` when none
 // failed). A callback that reports failure stops the batch: that ray and every later one get
-// `HALL_STATUS_CALLBACK_FAILED`, which the call returns. When the call itself is invalid (a NULL
-// or misaligned pointer, bad settings or scene, a count that does not fit) it returns that
-// status and writes nothing.
+// `HALL_STATUS_CALLBACK_FAILED` and are not traced (so the call returns it unless an earlier ray
+// failed otherwise). When the call itself is invalid (a NULL or misaligned pointer, bad settings
+// or scene, a count that does not fit, for `rays` or for `results`) it returns that status and
+// writes nothing.
 //
 // Thread-safety and the callback contract are those of `hall_trace`; a host may split a frame
 // into batches on its own threads.

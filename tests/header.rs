@@ -45,3 +45,37 @@ fn header_version_matches_the_crate() {
         assert!(h.contains(&line), "include/hall.h lacks `{line}`");
     }
 }
+
+/// The header declares only `hall_` names (and `HALL_` macros): no Rust type leaks into the C
+/// namespace, where it could collide with a host's own (cbindgen emits opaque typedefs for
+/// crate types unless cbindgen.toml excludes them).
+#[test]
+fn header_declares_only_prefixed_names() {
+    let h = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/hall.h"))
+        .unwrap();
+    let ident = |s: &str| -> String {
+        s.trim_start_matches(['*', '('])
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect()
+    };
+    for line in h.lines() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let name = match words.as_slice() {
+            ["typedef", "struct" | "enum", _tag, name, ..] => ident(name),
+            ["typedef", "struct" | "enum", tag, ..] => ident(tag),
+            ["struct" | "enum", tag, ..] if !line.starts_with(' ') => ident(tag),
+            ["}", name, ..] if line.ends_with(';') => ident(name),
+            ["typedef", _ty, name, ..] => ident(name),
+            ["#define", name, ..] => ident(name),
+            _ => continue,
+        };
+        if name.is_empty() || name == "HALL_H" {
+            continue;
+        }
+        assert!(
+            name.starts_with("hall_") || name.starts_with("HALL_"),
+            "include/hall.h declares the unprefixed name `{name}`: {line}"
+        );
+    }
+}

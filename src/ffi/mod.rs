@@ -111,7 +111,9 @@ pub enum hall_status {
     /// exponent, index not positive and finite, unknown enum value).
     InvalidMaterial = 3,
     /// A scene callback returned an unusable hit: NaN or non-positive distance, a non-finite
-    /// point or error bound, a zero or non-finite normal, or a material index past the table.
+    /// point, a negative or non-finite error bound, a zero or non-finite normal, a material index
+    /// past the table, or a return value other than 0, 1 or negative; or an unusable color: a
+    /// NaN, infinite or negative shadow transmittance or background radiance.
     InvalidHit = 4,
     /// A scene callback reported failure (returned a negative value).
     CallbackFailed = 5,
@@ -199,6 +201,23 @@ pub(crate) fn out_arg<T>(p: *mut T) -> Result<(), hall_status> {
     } else {
         Ok(())
     }
+}
+
+/// Checks an out-pointer to `count` elements as [`slice_arg`] checks an in-pointer: NULL is
+/// allowed only with count 0, and `count` elements must fit in `isize::MAX` bytes.
+#[inline]
+pub(crate) fn out_slice_arg<T>(p: *mut T, count: usize) -> Result<(), hall_status> {
+    if count == 0 {
+        return Ok(());
+    }
+    out_arg(p)?;
+    if count
+        .checked_mul(size_of::<T>())
+        .is_none_or(|b| b > isize::MAX as usize)
+    {
+        return Err(hall_status::InvalidArgument);
+    }
+    Ok(())
 }
 
 /// The kind of a [`hall_fresnel`] (`uint32_t` in C).
@@ -511,7 +530,7 @@ impl TryFrom<&hall_light> for Light {
     }
 }
 
-// The layouts C sees; tests/c/abi.c asserts the same numbers with _Static_assert.
+// The layouts C sees; tests/c/bad_input.c and examples/c/host.cpp assert the same numbers.
 const _: () = {
     assert!(size_of::<hall_vec3>() == 12 && align_of::<hall_vec3>() == 4);
     assert!(size_of::<hall_rgb>() == 12 && align_of::<hall_rgb>() == 4);

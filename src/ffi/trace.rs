@@ -2,7 +2,7 @@
 
 use super::{
     arg, guard, hall_attenuation, hall_light, hall_material, hall_rgb, hall_status, hall_terms,
-    hall_vec3, out_arg, slice_arg,
+    hall_vec3, out_arg, out_slice_arg, slice_arg,
 };
 use crate::attenuation::Attenuation;
 use crate::color::Rgb;
@@ -64,7 +64,8 @@ pub type hall_intersect_fn = Option<
 /// (end the query there: an any-hit query), white when nothing is in the way, the product of the
 /// filters of transmissive occluders otherwise (`hall_shadow_filter` computes a crossing's
 /// filter; shadow rays are not refracted). Return 0 on success, a negative value on failure.
-/// When NULL, hall walks the ray with the closest-hit callback.
+/// Channels above 1 are taken as 1; a NaN, infinite or negative channel stops the trace with
+/// `HALL_STATUS_INVALID_HIT`. When NULL, hall walks the ray with the closest-hit callback.
 pub type hall_occlusion_fn = Option<
     unsafe extern "C" fn(
         user_data: *mut c_void,
@@ -74,7 +75,9 @@ pub type hall_occlusion_fn = Option<
 >;
 
 /// Background callback (optional): write the radiance of a ray leaving the scene in unit
-/// direction `direction` to `*radiance`. When NULL, hall uses the scene's `background` color.
+/// direction `direction` to `*radiance` (which holds the scene's `background` color on entry).
+/// A NaN, infinite or negative channel stops the trace with `HALL_STATUS_INVALID_HIT`. When
+/// NULL, hall uses the scene's `background` color.
 pub type hall_background_fn = Option<
     unsafe extern "C" fn(user_data: *mut c_void, direction: hall_vec3, radiance: *mut hall_rgb),
 >;
@@ -538,7 +541,8 @@ fn trace_with<Sh: Shader>(
 /// callback, a NULL table with a non-zero count); `HALL_STATUS_INVALID_ARGUMENT` (bad settings,
 /// lights, ambient or background; a ray with a non-finite origin or a zero or non-finite
 /// direction); `HALL_STATUS_INVALID_HIT` or `HALL_STATUS_INVALID_MATERIAL` (a callback returned an
-/// unusable hit or a hit indexed an invalid material); `HALL_STATUS_CALLBACK_FAILED`.
+/// unusable hit, transmittance or radiance, or a hit indexed an invalid material);
+/// `HALL_STATUS_CALLBACK_FAILED`.
 /// `*out` is written only on success.
 ///
 /// Thread-safe and re-entrant: hall keeps no state between calls and starts no threads; the
@@ -581,9 +585,10 @@ pub unsafe extern "C" fn hall_trace(
 /// others: every ray is traced, a failed ray's result is all zero (black) with its own
 /// `status`, and the call returns the status of the first failed ray (`HALL_STATUS_OK` when none
 /// failed). A callback that reports failure stops the batch: that ray and every later one get
-/// `HALL_STATUS_CALLBACK_FAILED`, which the call returns. When the call itself is invalid (a NULL
-/// or misaligned pointer, bad settings or scene, a count that does not fit) it returns that
-/// status and writes nothing.
+/// `HALL_STATUS_CALLBACK_FAILED` and are not traced (so the call returns it unless an earlier ray
+/// failed otherwise). When the call itself is invalid (a NULL or misaligned pointer, bad settings
+/// or scene, a count that does not fit, for `rays` or for `results`) it returns that status and
+/// writes nothing.
 ///
 /// Thread-safety and the callback contract are those of `hall_trace`; a host may split a frame
 /// into batches on its own threads.
@@ -605,9 +610,9 @@ pub unsafe extern "C" fn hall_trace_batch(
             let (settings, scene) = unsafe { (arg(settings)?, arg(scene)?) };
             // SAFETY: the caller's contract.
             let rays = unsafe { slice_arg(rays, count)? };
-            if count > 0 {
-                out_arg(results)?;
-            }
+            // Checked like `rays`: a count whose results do not fit is rejected before any
+            // write (the rays, 28 bytes each, can fit when the 272-byte results do not).
+            out_slice_arg(results, count)?;
             let tracer = AnyTracer::new(settings)?;
             // SAFETY: the caller's contract.
             let scene = unsafe { CScene::new(scene)? };
