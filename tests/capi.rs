@@ -1,0 +1,269 @@
+//! The C ABI from C and C++: the hosts compile with every warning as an error against the
+//! committed header and the libraries cargo builds, run, and render what Rust renders.
+//!
+//! The static and shared libraries are built by `cargo rustc --features capi --crate-type
+//! staticlib --crate-type cdylib` into `target/capi`, not by `crate-type` in Cargo.toml, so that
+//! Rust users of hall build only an rlib (cargo-c does the same); its own target directory keeps
+//! the test suite's rlib fingerprints from changing.
+
+#![cfg(not(miri))]
+
+use hall::shapes;
+use hall::{Settings, Tracer};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn work_dir() -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("capi-tests");
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Builds libhall.a and libhall.so once per test binary and returns their directory.
+fn libs() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let target = Path::new(env!("CARGO_TARGET_TMPDIR"))
+            .parent()
+            .unwrap()
+            .join("capi");
+        let status = Command::new(env!("CARGO"))
+            .current_dir(root())
+            .args([
+                "rustc",
+                "--lib",
+                "--features",
+                "capi",
+                "--crate-type",
+                "staticlib",
+                "--crate-type",
+                "cdylib",
+            ])
+            .arg("--target-dir")
+            .arg(&target)
+            .status()
+            .expect("run cargo rustc");
+        assert!(status.success(), "building the C libraries failed");
+        let dir = target.join("debug");
+        assert!(dir.join("libhall.a").exists() && dir.join("libhall.so").exists());
+        dir
+    })
+}
+
+enum Link {
+    Static,
+    Shared,
+}
+
+fn compile(sources: &[&str], out: &str, cpp: bool, link: Link) -> PathBuf {
+    let exe = work_dir().join(out);
+    let compiler = if cpp {
+        std::env::var("CXX").unwrap_or_else(|_| "c++".into())
+    } else {
+        std::env::var("CC").unwrap_or_else(|_| "cc".into())
+    };
+    let mut cmd = Command::new(compiler);
+    if cpp {
+        cmd.args(["-std=c++17", "-Wall", "-Wextra", "-Werror"]);
+    } else {
+        cmd.args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"]);
+    }
+    cmd.arg("-O1")
+        .arg("-g")
+        .arg("-I")
+        .arg(root().join("include"));
+    for s in sources {
+        cmd.arg(root().join(s));
+    }
+    cmd.arg("-o").arg(&exe);
+    let dir = libs();
+    match link {
+        Link::Static => {
+            cmd.arg(dir.join("libhall.a"));
+        }
+        Link::Shared => {
+            cmd.arg("-L")
+                .arg(dir)
+                .arg("-lhall")
+                .arg(format!("-Wl,-rpath,{}", dir.display()));
+        }
+    }
+    cmd.args(["-lpthread", "-ldl", "-lm"]);
+    let o = cmd.output().expect("run the C compiler");
+    assert!(
+        o.status.success(),
+        "compiling {sources:?} failed:\n{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    exe
+}
+
+fn run(exe: &Path, args: &[&str]) -> String {
+    let o = Command::new(exe)
+        .args(args)
+        .output()
+        .expect("run the C program");
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        o.status.success(),
+        "{} {args:?} failed ({}):\n{out}{}",
+        exe.display(),
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
+    out
+}
+
+/// Reads a binary PPM (P6, maxval 255).
+fn read_ppm(path: &Path) -> (u32, u32, Vec<u8>) {
+    let data = std::fs::read(path).expect("read the PPM");
+    let mut fields = Vec::new();
+    let mut i = 0;
+    while fields.len() < 4 {
+        while data[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        if data[i] == b'#' {
+            while data[i] != b'\n' {
+                i += 1;
+            }
+            continue;
+        }
+        let start = i;
+        while !data[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        fields.push(String::from_utf8_lossy(&data[start..i]).into_owned());
+    }
+    assert_eq!(fields[0], "P6");
+    let (w, h): (u32, u32) = (fields[1].parse().unwrap(), fields[2].parse().unwrap());
+    assert_eq!(fields[3], "255");
+    let px = data[i + 1..].to_vec();
+    assert_eq!(px.len(), (w * h * 3) as usize);
+    (w, h, px)
+}
+
+fn rust_render(w: u32, h: u32, samples: u32) -> Vec<u8> {
+    let (scene, cam) = shapes::default_scene(1.0);
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .flat_map(|p| {
+            shapes::render_pixel(&tracer, &scene, &cam, p, (w, h), samples)
+                .color
+                .to_srgb8()
+        })
+        .collect()
+}
+
+/// Mean absolute difference (in 8-bit steps) and the fraction of pixels with a channel off by
+/// more than 2 steps.
+fn compare(a: &[u8], b: &[u8]) -> (f64, f64) {
+    assert_eq!(a.len(), b.len());
+    let sum: u64 = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| u64::from(x.abs_diff(*y)))
+        .sum();
+    let bad = a
+        .chunks(3)
+        .zip(b.chunks(3))
+        .filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > 2))
+        .count();
+    (
+        sum as f64 / a.len() as f64,
+        bad as f64 / (a.len() / 3) as f64,
+    )
+}
+
+fn assert_matches_rust(ppm: &Path, samples: u32) {
+    let (w, h, c) = read_ppm(ppm);
+    let r = rust_render(w, h, samples);
+    let (mad, off) = compare(&c, &r);
+    let differing = c.iter().zip(&r).filter(|(x, y)| x != y).count();
+    let worst = c
+        .iter()
+        .zip(&r)
+        .map(|(x, y)| x.abs_diff(*y))
+        .max()
+        .unwrap_or(0);
+    println!(
+        "C vs Rust render {w}x{h}: mean |Δ| = {mad:.6}/255, {:.3} % of pixels off by > 2/255, \
+         {differing} of {} channels differ (worst by {worst}/255)",
+        100.0 * off,
+        c.len()
+    );
+    assert!(mad <= 1.0, "mean absolute difference {mad}/255");
+    assert!(
+        off <= 0.001,
+        "{:.3} % of pixels off by more than 2/255",
+        100.0 * off
+    );
+}
+
+#[test]
+fn c_host_renders_the_default_scene_like_rust() {
+    let exe = compile(&["examples/c/host.c"], "host_static", false, Link::Static);
+    let ppm = work_dir().join("host_static.ppm");
+    let out = run(&exe, &[ppm.to_str().unwrap(), "200", "150", "4"]);
+    print!("{out}");
+    assert_matches_rust(&ppm, 4);
+}
+
+#[test]
+fn c_host_links_against_the_shared_library() {
+    let exe = compile(&["examples/c/host.c"], "host_shared", false, Link::Shared);
+    let ppm = work_dir().join("host_shared.ppm");
+    run(&exe, &[ppm.to_str().unwrap(), "80", "60", "1"]);
+    assert_matches_rust(&ppm, 1);
+}
+
+#[test]
+fn cpp_host_compiles_and_calls_every_layer() {
+    let exe = compile(&["examples/c/host.cpp"], "host_cpp", true, Link::Static);
+    let out = run(&exe, &[]);
+    print!("{out}");
+}
+
+#[test]
+fn c_bad_input_program_gets_the_documented_statuses() {
+    let exe = compile(&["tests/c/bad_input.c"], "bad_input", false, Link::Static);
+    let out = run(&exe, &[]);
+    print!("{out}");
+}
+
+/// The C host on a small render under valgrind: no errors, no definite leaks. CI installs
+/// valgrind; set HALL_SKIP_VALGRIND=1 to skip on a machine without it (the test then fails
+/// loudly otherwise, rather than passing by skipping).
+#[test]
+fn c_host_runs_clean_under_valgrind() {
+    if std::env::var_os("HALL_SKIP_VALGRIND").is_some() {
+        println!("HALL_SKIP_VALGRIND set: valgrind run skipped");
+        return;
+    }
+    let exe = compile(&["examples/c/host.c"], "host_valgrind", false, Link::Static);
+    let ppm = work_dir().join("host_valgrind.ppm");
+    let o = Command::new("valgrind")
+        .args([
+            "--error-exitcode=99",
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite",
+            "--quiet",
+        ])
+        .arg(&exe)
+        .args([ppm.to_str().unwrap(), "24", "18", "1"])
+        .output()
+        .expect("valgrind is required (apt-get install valgrind), or set HALL_SKIP_VALGRIND=1");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.success(),
+        "valgrind reported errors ({}):\n{err}",
+        o.status
+    );
+}
