@@ -26,7 +26,8 @@ use crate::optics::{cos_transmitted, valid_index};
 /// - total internal reflection (sin²θ_t ≥ 1, the shared TIR predicate): 1;
 /// - grazing incidence `cos_i = 0` from the less dense side: 1;
 /// - index-matched `eta_i == eta_t`: 0 at every angle (no interface);
-/// - an index that is not positive and finite: 1 (treated like TIR, matching
+/// - an index that is not positive and finite, or a ratio beyond
+///   [`MAX_INDEX_RATIO`](crate::optics::MAX_INDEX_RATIO): 1 (treated like TIR, matching
 ///   [`refract`](crate::optics::refract), which returns `None` there);
 /// - NaN `cos_i`: NaN.
 #[inline]

@@ -90,10 +90,15 @@ pub fn reflect(v: Vec3, n: Vec3) -> Vec3 {
 ///
 /// This is the single TIR predicate of the crate: [`refract`], the Fresnel functions and the ray
 /// tree all decide TIR here, so the transmitted direction exists exactly when the Fresnel
-/// reflectance is below 1. Grazing transmission (sin²θ_t = 1 exactly) counts as TIR, as in pbrt.
+/// reflectance is below 1. Grazing transmission (sin²θ_t = 1 exactly) counts as TIR, as in pbrt,
+/// and so does a relative index beyond [`MAX_INDEX_RATIO`] either way.
 /// `None` also for NaN input (the comparison fails).
 #[inline]
 pub(crate) fn cos_transmitted(cos_i: f32, eta: f32) -> Option<f32> {
+    // Absurd relative indices count as TIR too, so refract and Fresnel keep one predicate.
+    if !(1.0 / MAX_INDEX_RATIO..=MAX_INDEX_RATIO).contains(&eta) {
+        return None;
+    }
     // Clamp to 1 without `min`, which would turn NaN into 1.
     let c = if cos_i > 1.0 { 1.0 } else { cos_i };
     // 1 − c² as (1 − c)(1 + c): exact near normal incidence, never negative for c ≤ 1.
@@ -127,7 +132,8 @@ pub(crate) fn valid_index(eta: f32) -> bool {
 ///   reflectance is exactly 1 there). Grazing incidence from the denser side is TIR.
 /// - `eta_i == eta_t` passes straight through: `Some(-v)` exactly.
 /// - `|n·v|` slightly above 1 from rounding is clamped to 1 (normal incidence).
-/// - an index that is not positive and finite, or NaN in `v` or `n`, gives `None`.
+/// - an index that is not positive and finite, a ratio η_i/η_t beyond [`MAX_INDEX_RATIO`] either
+///   way, or NaN in `v` or `n`, gives `None`.
 #[inline]
 #[must_use]
 pub fn refract(v: Vec3, n: Vec3, eta_i: f32, eta_t: f32) -> Option<Vec3> {
@@ -151,8 +157,23 @@ pub fn refract(v: Vec3, n: Vec3, eta_i: f32, eta_t: f32) -> Option<Vec3> {
     let cos_t = cos_transmitted(cos_i, eta)?;
     let c = cos_i.min(1.0);
     let t = (eta * c - cos_t) * n - eta * v;
-    if t.is_finite() { Some(t) } else { None }
+    // The formula is unit length up to rounding, which η amplifies (the tangential part
+    // c·n − v carries an ulp of error times η). Renormalize only when that shows, so ordinary
+    // indices keep the exact formula.
+    let l2 = t.length_squared();
+    if !l2.is_finite() || l2 == 0.0 {
+        return None;
+    }
+    if (l2 - 1.0).abs() > 1e-4 {
+        Some(t / l2.sqrt())
+    } else {
+        Some(t)
+    }
 }
+
+/// The largest relative index η_i/η_t (or its inverse) [`refract`] accepts. Physical ratios are
+/// below 10; far beyond this the transmitted direction is ill-conditioned in f32.
+pub const MAX_INDEX_RATIO: f32 = 1e6;
 
 /// Returns the transmission half vector H' for a viewer direction `v` in a medium of index
 /// `eta_v` and a light direction `l` seen through the surface, in a medium of index `eta_l`.
