@@ -779,8 +779,10 @@ impl<Sh: Shader> Tracer<Sh> {
             -hit.shading_normal
         };
         if !(n.dot(v) > 0.0) {
-            // The shading normal faces away from the viewer: shade with the geometric one.
-            n = ng;
+            // An interpolated normal facing away from the viewer (near a mesh's silhouette):
+            // bend it toward the viewer just past the horizon, continuous with the normals
+            // that face the viewer, rather than black facets or a jump to the flat normal.
+            n = keep_on_viewer_side(n, v).unwrap_or(ng);
         }
         let (eta_v, eta_t) = if entering {
             (node.media.top().ior, m.ior)
@@ -884,6 +886,14 @@ impl<Sh: Shader> Tracer<Sh> {
         let wt = self.shader.transmission_weight(m, &g);
         if !wt.is_black()
             && let Some(t) = refract(v, n, eta_v, eta_t)
+            // A shading normal can refract the ray back out on the viewer's side of the
+            // geometric surface, where it would start below its own offset origin: refract
+            // about the geometric normal instead (no transmitted ray if that is TIR).
+            && let Some(t) = if t.dot(ng) < 0.0 {
+                Some(t)
+            } else {
+                refract(v, ng, eta_v, eta_t)
+            }
         {
             let media = if entering {
                 node.media.pushed(Medium {
@@ -958,6 +968,20 @@ struct Node {
     media: Media,
     branch: Branch,
     parent: Option<usize>,
+}
+
+/// How far past the horizon [`keep_on_viewer_side`] bends a shading normal: n·v ≈ this.
+pub const SHADING_NORMAL_MIN_COS: f32 = 1e-3;
+
+/// Returns the shading normal `n` bent toward the unit viewer direction `v` so that
+/// n·v ≈ [`SHADING_NORMAL_MIN_COS`] (the smallest rotation in the plane of `n` and `v`), for an
+/// interpolated normal that faces away from the viewer although the geometric surface faces
+/// it. `None` when `n` and `v` are opposite (no plane to bend in). The tracer bends only normals
+/// with n·v ≤ 0, so it is continuous with the unbent ones.
+#[inline]
+#[must_use]
+pub fn keep_on_viewer_side(n: Vec3, v: Vec3) -> Option<Vec3> {
+    crate::optics::normalize(n + (SHADING_NORMAL_MIN_COS - n.dot(v)) * v).filter(|b| b.dot(v) > 0.0)
 }
 
 /// Returns `true` when a host's hit can be shaded.

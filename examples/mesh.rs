@@ -1,0 +1,69 @@
+//! The Rust triangle-mesh host: hall's `Scene` trait over the obvhs BVH crate, rendering the
+//! scene the Embree C++ host (`examples/embree/host.cpp`) renders: Newell's teapot in gold
+//! (conductor Fresnel), a lathed glass vase with a thick base, a checkerboard floor, two colored
+//! lights and ambient light. Meshes carry per-vertex normals; degenerate triangles and zero
+//! normals go to hall, whose unusable-hit policy renders that sample black (counted below).
+//!
+//! Prints rays by kind, time, rays per second, and the share of the frame spent in the
+//! intersector (the `Scene` calls, timed) against hall (everything else: tree, shading).
+//!
+//! `cargo run --release --example mesh -- [--size WxH] [--samples N] [--output PATH]`
+
+#[allow(dead_code)]
+#[path = "support/mod.rs"]
+mod support;
+
+use hall::{Settings, Tracer};
+use std::path::PathBuf;
+use std::time::Instant;
+
+fn main() {
+    let mut size = (640u32, 480u32);
+    let mut samples = 4u32;
+    let mut output = PathBuf::from("mesh.png");
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let mut value = || {
+            it.next()
+                .unwrap_or_else(|| fail(&format!("{flag} needs a value")))
+        };
+        match flag.as_str() {
+            "--size" => {
+                let v = value();
+                let (w, h) = v.split_once('x').unwrap_or_else(|| fail("--size is WxH"));
+                size = (
+                    w.parse().unwrap_or_else(|_| fail("--size is WxH")),
+                    h.parse().unwrap_or_else(|_| fail("--size is WxH")),
+                );
+            }
+            "--samples" => samples = value().parse().unwrap_or_else(|_| fail("--samples N")),
+            "--output" => output = PathBuf::from(value()),
+            "--help" | "-h" => {
+                println!(
+                    "mesh [--size WxH (640x480)] [--samples N (4)] [--output PATH (mesh.png)]"
+                );
+                return;
+            }
+            other => fail(&format!("unknown flag {other}")),
+        }
+    }
+    let t = Instant::now();
+    let (scene, camera) = support::scene::showcase();
+    println!(
+        "mesh: {} triangles, BVH (obvhs CWBVH) built in {:.3} s",
+        scene.triangle_count(),
+        t.elapsed().as_secs_f64()
+    );
+    let tracer = Tracer::new(Settings::default()).expect("default settings are valid");
+    let frame = support::render::render(&tracer, &scene, &camera, size, samples);
+    frame.report("mesh");
+    if let Err(e) = frame.save_png(&output) {
+        fail(&e);
+    }
+    println!("mesh: wrote {}", output.display());
+}
+
+fn fail(msg: &str) -> ! {
+    eprintln!("mesh: {msg}");
+    std::process::exit(2)
+}

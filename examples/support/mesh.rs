@@ -1,0 +1,343 @@
+//! Triangle meshes with per-vertex normals and a [`Scene`] over them with an obvhs CWBVH.
+//!
+//! The host refines every hit itself from the triangle's three vertices (barycentrics by
+//! Möller–Trumbore, the point from the barycentrics, the shading normal interpolated), with the
+//! same f32 operations as the Embree host, so both hosts hand hall the same hit for the same
+//! triangle. Degenerate triangles (zero geometric normal) and zero interpolated normals are not
+//! special-cased: the hit goes to hall with the zero vector, and hall's unusable-hit policy
+//! decides (the ray fails with `TraceError::InvalidHit` and renders black).
+
+use hall::shapes::Sky;
+use hall::trace::{Hit, Ray, occlusion_by_closest_hit, shadow_filter};
+use hall::{Attenuation, Light, Material, Offset, Rgb, Scene, Vec3};
+use obvhs::BvhBuildParams;
+use obvhs::cwbvh::CwBvh;
+use obvhs::cwbvh::builder::build_cwbvh_from_tris;
+use obvhs::ray::{Ray as BvhRay, RayHit};
+use obvhs::triangle::Triangle;
+use std::time::Duration;
+
+/// A mesh's material: uniform, or a checkerboard on two axes through `origin`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MeshSurface {
+    /// One material everywhere.
+    Uniform(Material),
+    /// Squares of side `size`: `a` where ⌊u/size⌋ + ⌊v/size⌋ is even, `b` where odd, with
+    /// u = (p − origin)·u_axis and v = (p − origin)·v_axis (as `hall::shapes::Plane`).
+    Checker {
+        /// Even squares.
+        a: Material,
+        /// Odd squares.
+        b: Material,
+        /// Side of a square.
+        size: f32,
+        /// Where the squares start.
+        origin: Vec3,
+        /// First axis.
+        u_axis: Vec3,
+        /// Second axis.
+        v_axis: Vec3,
+    },
+}
+
+impl MeshSurface {
+    /// Returns 0 or 1: which of the surface's materials covers point `p` (always 0 when
+    /// uniform). The C++ host computes the same index into its material table.
+    pub fn index(&self, p: Vec3) -> usize {
+        match *self {
+            MeshSurface::Uniform(_) => 0,
+            MeshSurface::Checker {
+                size,
+                origin,
+                u_axis,
+                v_axis,
+                ..
+            } => {
+                let rel = p - origin;
+                let i = (rel.dot(u_axis) / size).floor() as i64
+                    + (rel.dot(v_axis) / size).floor() as i64;
+                i.rem_euclid(2) as usize
+            }
+        }
+    }
+
+    /// Returns the material at point `p`.
+    pub fn pick(&self, p: Vec3) -> Material {
+        match *self {
+            MeshSurface::Uniform(m) => m,
+            MeshSurface::Checker { a, b, .. } => {
+                if self.index(p) == 0 {
+                    a
+                } else {
+                    b
+                }
+            }
+        }
+    }
+
+    /// Applies `f` to every material.
+    pub fn map(&mut self, mut f: impl FnMut(&mut Material)) {
+        match self {
+            MeshSurface::Uniform(m) => f(m),
+            MeshSurface::Checker { a, b, .. } => {
+                f(a);
+                f(b);
+            }
+        }
+    }
+}
+
+/// An indexed triangle mesh; `normals[i]` is the unit outward normal at `positions[i]`, or the
+/// zero vector where the surface has none (a pole).
+#[derive(Clone, Debug)]
+pub struct Mesh {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Per-vertex normals (unit, or zero where undefined).
+    pub normals: Vec<Vec3>,
+    /// Vertex indices, three per triangle.
+    pub triangles: Vec<[u32; 3]>,
+    /// Its material.
+    pub surface: MeshSurface,
+}
+
+impl Mesh {
+    /// Winds every triangle so that its geometric normal (e1 × e2) agrees with the sum of its
+    /// vertex normals: hall reads "entering" from the geometric normal, so the two must agree.
+    /// Triangles whose normal sum is zero keep their winding.
+    pub fn orient(&mut self) {
+        for t in &mut self.triangles {
+            let [a, b, c] = t.map(|i| self.positions[i as usize]);
+            let ng = (b - a).cross(c - a);
+            let ns = t
+                .iter()
+                .fold(Vec3::ZERO, |s, &i| s + self.normals[i as usize]);
+            if ng.dot(ns) < 0.0 {
+                t.swap(1, 2);
+            }
+        }
+    }
+}
+
+/// What the host computes at a hit on a triangle, before hall normalizes anything.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The point, from the barycentrics (accurate to a few ulps of the vertices).
+    pub point: Vec3,
+    /// e1 × e2, not normalized (zero for a degenerate triangle).
+    pub geometric_normal: Vec3,
+    /// b0·n0 + b1·n1 + b2·n2, not normalized (zero where the vertex normals cancel or vanish).
+    pub shading_normal: Vec3,
+    /// A bound on the absolute error of each component of `point`.
+    pub error: f32,
+}
+
+/// Returns the surface point where the ray (`o`, `d`) meets triangle `p` with vertex normals
+/// `n`. Barycentrics by Möller–Trumbore, clamped into the triangle; a degenerate triangle
+/// takes its centroid. The C++ host (`surface_point` in host.cpp) does the same operations in
+/// the same order.
+pub fn surface_point(p: [Vec3; 3], n: [Vec3; 3], o: Vec3, d: Vec3) -> SurfacePoint {
+    let e1 = p[1] - p[0];
+    let e2 = p[2] - p[0];
+    let pv = d.cross(e2);
+    let det = e1.dot(pv);
+    let (mut u, mut v) = (1.0f32 / 3.0, 1.0f32 / 3.0);
+    if det != 0.0 && det.is_finite() {
+        let inv = 1.0 / det;
+        let tv = o - p[0];
+        u = tv.dot(pv) * inv;
+        let qv = tv.cross(e1);
+        v = d.dot(qv) * inv;
+        u = u.clamp(0.0, 1.0);
+        v = v.clamp(0.0, 1.0 - u);
+    }
+    let w = 1.0 - u - v;
+    let point = p[0] * w + p[1] * u + p[2] * v;
+    let shading_normal = n[0] * w + n[1] * u + n[2] * v;
+    let mag = p[0].abs() * w + p[1].abs() * u + p[2].abs() * v;
+    SurfacePoint {
+        point,
+        geometric_normal: e1.cross(e2),
+        shading_normal,
+        // pbrt's bound for barycentric interpolation is γ(7)·Σ|bᵢpᵢ|; 16 ulps is a margin.
+        error: 16.0 * f32::EPSILON * mag.max_element(),
+    }
+}
+
+/// Returns `v` normalized by hall's own robust normalization, or the zero vector (which hall
+/// rejects as an unusable hit).
+fn unit_or_zero(v: Vec3) -> Vec3 {
+    hall::optics::normalize(v).unwrap_or(Vec3::ZERO)
+}
+
+/// Meshes in one obvhs CWBVH, with lights, ambient light and a sky: a [`Scene`].
+pub struct MeshScene {
+    /// The meshes.
+    pub meshes: Vec<Mesh>,
+    /// The lights.
+    pub lights: Vec<Light>,
+    /// Ambient light Ia.
+    pub ambient: Rgb,
+    /// What escaping rays see.
+    pub sky: Sky,
+    /// Triangles in BVH primitive order.
+    tris: Vec<Triangle>,
+    /// (mesh, triangle) of each BVH primitive.
+    prims: Vec<(u32, u32)>,
+    bvh: CwBvh,
+    transmissive: bool,
+}
+
+impl MeshScene {
+    /// Builds the BVH over every triangle of `meshes` (obvhs's medium-quality PLOC build).
+    pub fn new(meshes: Vec<Mesh>, lights: Vec<Light>, ambient: Rgb, sky: Sky) -> Self {
+        let mut tris = Vec::new();
+        let mut prims = Vec::new();
+        for (mi, m) in meshes.iter().enumerate() {
+            for (ti, t) in m.triangles.iter().enumerate() {
+                let [a, b, c] = t.map(|i| m.positions[i as usize]);
+                tris.push(Triangle {
+                    v0: a.into(),
+                    v1: b.into(),
+                    v2: c.into(),
+                });
+                prims.push((mi as u32, ti as u32));
+            }
+        }
+        let bvh = build_cwbvh_from_tris(
+            &tris,
+            BvhBuildParams::medium_build(),
+            &mut Duration::default(),
+        );
+        // Reorder the primitives into the BVH's order so a leaf's id indexes them directly.
+        let order = &bvh.primitive_indices;
+        let tris = order.iter().map(|&i| tris[i as usize]).collect();
+        let prims = order.iter().map(|&i| prims[i as usize]).collect();
+        let mut transmissive = false;
+        for m in &meshes {
+            let mut s = m.surface;
+            s.map(|mat| transmissive |= mat.transmits());
+        }
+        Self {
+            meshes,
+            lights,
+            ambient,
+            sky,
+            tris,
+            prims,
+            bvh,
+            transmissive,
+        }
+    }
+
+    /// Returns the number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.tris.len()
+    }
+
+    fn bvh_ray(ray: &Ray) -> BvhRay {
+        BvhRay::new(ray.origin.into(), ray.direction.into(), 0.0, ray.t_max)
+    }
+
+    /// The distance to primitive `id`, or infinity; t = 0 (a ray starting on the triangle) is
+    /// a miss, as the `Scene` contract wants t > 0.
+    #[inline]
+    fn tri_t(&self, r: &BvhRay, id: usize) -> f32 {
+        let t = self.tris[id].intersect(r);
+        if t > 0.0 { t } else { f32::INFINITY }
+    }
+
+    fn vertices(&self, id: usize) -> (&Mesh, [Vec3; 3], [Vec3; 3]) {
+        let (mi, ti) = self.prims[id];
+        let m = &self.meshes[mi as usize];
+        let t = m.triangles[ti as usize];
+        (
+            m,
+            t.map(|i| m.positions[i as usize]),
+            t.map(|i| m.normals[i as usize]),
+        )
+    }
+}
+
+impl Scene for MeshScene {
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let mut hit = RayHit::none();
+        if !self
+            .bvh
+            .ray_traverse(Self::bvh_ray(ray), &mut hit, |r, id| self.tri_t(r, id))
+        {
+            return None;
+        }
+        let (mesh, p, n) = self.vertices(hit.primitive_id as usize);
+        let sp = surface_point(p, n, ray.origin, ray.direction);
+        Some(Hit {
+            t: hit.t,
+            point: sp.point,
+            geometric_normal: unit_or_zero(sp.geometric_normal),
+            shading_normal: unit_or_zero(sp.shading_normal),
+            material: mesh.surface.pick(sp.point),
+            error: sp.error,
+        })
+    }
+
+    /// Any-hit occlusion: the first opaque triangle ends the traversal (black); every
+    /// transmissive crossing in (0, t_max) multiplies its [`shadow_filter`] and, for Hall's
+    /// exponential Tt, T^(−t) on entering and T^(+t) on leaving, whose product over a chord is
+    /// T^(t_out − t_in) whatever order the BVH visits the crossings in. Another kind of
+    /// interior attenuation falls back to hall's walk by closest hits.
+    fn occlusion(&self, ray: &Ray, offset: Offset) -> Rgb {
+        let r = Self::bvh_ray(ray);
+        if !self.transmissive {
+            let miss = self.bvh.ray_traverse_miss(r, |r, id| self.tri_t(r, id));
+            return if miss { Rgb::WHITE } else { Rgb::BLACK };
+        }
+        let mut tr = Rgb::WHITE;
+        let mut fallback = false;
+        let miss = self.bvh.ray_traverse_miss(r, |r, id| {
+            let t = self.tri_t(r, id);
+            if !t.is_finite() {
+                return t;
+            }
+            let (mesh, p, _) = self.vertices(id);
+            let m = mesh.surface.pick(ray.at(t));
+            if !m.transmits() {
+                return t;
+            }
+            let Some(ng) = hall::optics::normalize((p[1] - p[0]).cross(p[2] - p[0])) else {
+                return f32::INFINITY;
+            };
+            let cos = ng.dot(ray.direction);
+            let entering = cos < 0.0;
+            tr *= shadow_filter(&m, cos, entering);
+            match m.tt {
+                Attenuation::None => {}
+                Attenuation::Exponential(k) if k.min_channel() > 0.0 => {
+                    let d = if entering { -t } else { t };
+                    tr *= k.map(|c| c.powf(d));
+                }
+                _ => fallback = true,
+            }
+            f32::INFINITY
+        });
+        if fallback {
+            return occlusion_by_closest_hit(self, ray, offset);
+        }
+        if miss {
+            tr.map(|c| c.clamp(0.0, 1.0))
+        } else {
+            Rgb::BLACK
+        }
+    }
+
+    fn lights(&self) -> &[Light] {
+        &self.lights
+    }
+
+    fn ambient(&self) -> Rgb {
+        self.ambient
+    }
+
+    fn background(&self, direction: Vec3) -> Rgb {
+        self.sky.eval(direction)
+    }
+}

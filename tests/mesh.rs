@@ -1,0 +1,120 @@
+//! Real triangle meshes through hall's `Scene` trait (the obvhs host of `examples/mesh.rs`):
+//! interpolated shading normals must not break refraction, offsets or shading. An icosphere
+//! with interpolated normals, finely subdivided, must render like the analytic sphere (glass
+//! included), and a coarse one must not (so the comparison can fail).
+
+#[allow(dead_code)]
+#[path = "../examples/support/mod.rs"]
+mod support;
+
+use hall::shapes::{self, Camera};
+use hall::{Scene, Settings, Tracer, Vec3};
+use support::render::{Diff, diff, render};
+
+const W: u32 = 160;
+const H: u32 = 120;
+
+/// Tolerances of the shading-normal test (8-bit sRGB steps), for a level-6 icosphere (81 920
+/// triangles per sphere; measured: mean 0.010/255, 99.87 % within 2/255, glass mean 0.019/255)
+/// against the analytic sphere: mean absolute difference over the image
+/// and over the pixels that see the glass sphere first, and the share of pixels with every
+/// channel within 2/255.
+const MEAN_ALL: f64 = 0.1;
+const MEAN_GLASS: f64 = 0.2;
+const WITHIN_2: f64 = 0.995;
+
+/// Returns the image, and the image restricted to the pixels whose primary ray meets the
+/// glass sphere first in the analytic scene.
+fn compare(level: u32) -> (Diff, Diff) {
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let (analytic, camera): (_, Camera) = shapes::default_scene(1.0);
+    let (mesh, _) = support::scene::default_scene_as_meshes(level);
+    let a = render(&tracer, &analytic, &camera, (W, H), 1);
+    let m = render(&tracer, &mesh, &camera, (W, H), 1);
+    assert_eq!(m.failed, 0, "no unusable hits on a closed icosphere");
+    let (a8, m8) = (a.srgb8(), m.srgb8());
+    let all = diff(&a8, &m8, 2);
+    let glass: Vec<usize> = (0..W * H)
+        .filter(|&i| {
+            let (o, d) = camera.ray((i % W) as f32 + 0.5, (i / W) as f32 + 0.5, W, H);
+            analytic
+                .intersect(&hall::trace::Ray::new(o, d))
+                .is_some_and(|h| h.material.transmits())
+        })
+        .map(|i| i as usize)
+        .collect();
+    assert!(
+        glass.len() > 500,
+        "the glass sphere covers part of the image"
+    );
+    let pick = |img: &[[u8; 3]]| glass.iter().map(|&i| img[i]).collect::<Vec<_>>();
+    let g = diff(&pick(&a8), &pick(&m8), 2);
+    println!(
+        "icosphere level {level}: whole image mean {:.3}/255, {:.3} % within 2/255, max {}; \
+         glass ({} px) mean {:.3}/255, {:.3} % within 2/255",
+        all.mean,
+        100.0 * all.within,
+        all.max,
+        glass.len(),
+        g.mean,
+        100.0 * g.within
+    );
+    (all, g)
+}
+
+#[test]
+fn fine_icosphere_with_interpolated_normals_renders_like_the_analytic_sphere() {
+    let (all, glass) = compare(6);
+    assert!(all.mean <= MEAN_ALL, "mean {:.3}/255", all.mean);
+    assert!(all.within >= WITHIN_2, "{:.3} % within", 100.0 * all.within);
+    assert!(glass.mean <= MEAN_GLASS, "glass mean {:.3}/255", glass.mean);
+}
+
+#[test]
+fn coarse_icosphere_fails_the_same_tolerance() {
+    // Level 2 (320 triangles a sphere): the silhouettes and the refracted board are visibly
+    // polygonal, so the comparison above is not vacuous.
+    let (all, glass) = compare(2);
+    assert!(
+        all.within < WITHIN_2 || glass.mean > MEAN_GLASS,
+        "a coarse sphere passed: {all:?} {glass:?}"
+    );
+}
+
+#[test]
+fn bent_shading_normal_faces_the_viewer_and_is_continuous() {
+    let v = Vec3::new(0.0, 0.0, 1.0);
+    // A normal just behind the horizon is bent to just in front of it.
+    let n = Vec3::new(1.0, 0.0, -0.01).normalize();
+    let b = hall::trace::keep_on_viewer_side(n, v).unwrap();
+    assert!(b.dot(v) > 0.0 && b.dot(v) < 2e-3, "{b}");
+    assert!(b.dot(n) > 0.999, "the smallest rotation: {b}");
+    // Exactly opposite: still a normal on the viewer's side.
+    let b = hall::trace::keep_on_viewer_side(-v, v).unwrap();
+    assert!(b.dot(v) > 0.0);
+}
+
+#[test]
+fn teapot_data_has_32_patches_over_306_points() {
+    let (patches, points) = support::scene::parse_teapot(support::scene::TEAPOT);
+    assert_eq!((patches.len(), points.len()), (32, 306));
+    assert!(patches.iter().flatten().all(|&i| i < 306));
+    // The lid's knob and the bottom are poles: zero normals there, kept in the mesh.
+    let m = support::scene::teapot(
+        4,
+        1.0,
+        Vec3::ZERO,
+        support::mesh::MeshSurface::Uniform(hall::Material::gold()),
+    );
+    assert!(m.normals.contains(&Vec3::ZERO));
+    // Body normals point outward (away from the axis).
+    let outward = m
+        .positions
+        .iter()
+        .zip(&m.normals)
+        .filter(|(p, n)| {
+            **n != Vec3::ZERO && p.x.abs() < 1.2 && p.z.abs() < 1.2 && p.y > 0.5 && p.y < 2.0
+        })
+        .all(|(p, n)| Vec3::new(p.x, 0.0, p.z).dot(*n) >= -1e-3);
+    assert!(outward);
+}
