@@ -1,0 +1,147 @@
+//! The Embree C++ host (`examples/embree/host.cpp`) against the Rust obvhs host
+//! (`examples/mesh.rs`): both build the same scene in code and must render the same image,
+//! mean absolute difference ≤ 1/255 and no channel off by more than 2/255 on ≥ 99.9 % of the
+//! pixels. Skipped (with a message) when Embree 3 is not installed; `.ci/run` installs it.
+
+#[allow(dead_code)]
+#[path = "../examples/support/mod.rs"]
+mod support;
+
+use hall::{Settings, Tracer};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const W: u32 = 160;
+const H: u32 = 120;
+
+fn embree_installed() -> bool {
+    Path::new("/usr/include/embree3/rtcore.h").exists()
+}
+
+/// Builds the C libraries as a C++ project would (`cargo rustc ... --crate-type staticlib`) and
+/// links the host against the static one; returns the host's path.
+fn build_host() -> PathBuf {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let target = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .parent()
+        .unwrap()
+        .join("capi");
+    let ok = Command::new(env!("CARGO"))
+        .current_dir(manifest)
+        .args([
+            "rustc",
+            "--lib",
+            "--features",
+            "capi",
+            "--crate-type",
+            "staticlib",
+            "--crate-type",
+            "cdylib",
+        ])
+        .arg("--target-dir")
+        .arg(&target)
+        .status()
+        .expect("cargo runs");
+    assert!(ok.success(), "building libhall.a failed");
+    let lib = target.join("debug").join("libhall.a");
+    assert!(lib.exists(), "{} missing", lib.display());
+    let exe = Path::new(env!("CARGO_TARGET_TMPDIR")).join("embree_host");
+    let out = Command::new("c++")
+        .args(["-std=c++17", "-O2", "-Wall", "-Wextra", "-Werror"])
+        .arg("-I")
+        .arg(manifest.join("include"))
+        .arg(manifest.join("examples/embree/host.cpp"))
+        .arg(&lib)
+        .args(["-lembree3", "-lpthread", "-ldl", "-lm", "-o"])
+        .arg(&exe)
+        .output()
+        .expect("c++ runs");
+    assert!(
+        out.status.success(),
+        "c++ failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    exe
+}
+
+/// Reads a binary PPM (P6, maxval 255) as written by the host.
+fn read_ppm(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
+    let data = std::fs::read(path).unwrap();
+    let mut fields = Vec::new();
+    let mut i = 0;
+    while fields.len() < 4 {
+        while data[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        let start = i;
+        while !data[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        fields.push(String::from_utf8_lossy(&data[start..i]).into_owned());
+    }
+    assert_eq!(fields[0], "P6");
+    let (w, h): (u32, u32) = (fields[1].parse().unwrap(), fields[2].parse().unwrap());
+    let px = data[i + 1..]
+        .chunks_exact(3)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect::<Vec<_>>();
+    assert_eq!(px.len(), (w * h) as usize);
+    (w, h, px)
+}
+
+#[test]
+fn embree_host_renders_the_rust_hosts_image() {
+    if !embree_installed() {
+        println!("SKIPPED: Embree 3 is not installed (apt-get install libembree-dev)");
+        return;
+    }
+    let exe = build_host();
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let tmp = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let ppm = tmp.join("embree.ppm");
+    let out = Command::new(&exe)
+        .arg(manifest.join("examples/data/teapot.txt"))
+        .arg(&ppm)
+        .args([W.to_string(), H.to_string(), "1".into()])
+        .output()
+        .expect("the host runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    println!("{stdout}");
+    assert!(
+        out.status.success(),
+        "host failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("rays/s") && stdout.contains("unusable hits"));
+    let (w, h, embree) = read_ppm(&ppm);
+    assert_eq!((w, h), (W, H));
+    let bytes: Vec<u8> = embree.concat();
+    image::save_buffer(
+        tmp.join("embree.png"),
+        &bytes,
+        W,
+        H,
+        image::ExtendedColorType::Rgb8,
+    )
+    .unwrap();
+
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let (scene, camera) = support::scene::showcase();
+    let frame = support::render::render(&tracer, &scene, &camera, (W, H), 1);
+    frame.report("mesh");
+    frame.save_png(&tmp.join("mesh.png")).unwrap();
+    let rust = frame.srgb8();
+
+    let d = support::render::diff(&embree, &rust, 2);
+    println!(
+        "embree vs obvhs host: mean {:.4}/255, {:.3} % of pixels within 2/255, max {}",
+        d.mean,
+        100.0 * d.within,
+        d.max
+    );
+    assert!(d.mean <= 1.0, "mean difference {:.4}/255", d.mean);
+    assert!(d.within >= 0.999, "{:.3} % within 2/255", 100.0 * d.within);
+    // The image is not trivially equal (blank or one color).
+    let distinct: std::collections::HashSet<_> = rust.iter().collect();
+    assert!(distinct.len() > 1000, "{} distinct colors", distinct.len());
+}
