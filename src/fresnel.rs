@@ -116,7 +116,8 @@ pub fn fresnel_schlick_dielectric(cos_i: f32, eta_i: f32, eta_t: f32) -> f32 {
 /// to 1. Invalid input (`eta_i` or `eta` not positive and finite, `k` negative or not finite): 1.
 /// A relative index |η + iκ| above 1e18 (where f32 products of it overflow), or so small that
 /// sin²θ_t overflows: 1, the limit (for |η| > 1e18 the true value is within f32 resolution of 1
-/// for every cosine above about 1e9/|η|). NaN `cos_i`: NaN.
+/// for every cosine above about 1e9/|η|). An intermediate that overflows for finite input
+/// (a tiny relative index near grazing): 1. NaN `cos_i`: NaN.
 #[must_use]
 pub fn fresnel_conductor(cos_i: f32, eta_i: f32, eta: f32, k: f32) -> f32 {
     if !(valid_index(eta_i) && valid_index(eta) && k >= 0.0 && k.is_finite()) {
@@ -141,6 +142,11 @@ pub fn fresnel_conductor(cos_i: f32, eta_i: f32, eta: f32, k: f32) -> f32 {
     let r_par = e.mul(ci).sub(cos_t).div(e.mul(ci).add(cos_t));
     let r_perp = ci.sub(e.mul(cos_t)).div(ci.add(e.mul(cos_t)));
     let f = 0.5 * (r_par.norm2() + r_perp.norm2());
+    if f.is_nan() && !c.is_nan() {
+        // An intermediate overflowed (a tiny relative index at grazing incidence, where the
+        // transmitted wave is evanescent): the limit is total reflection.
+        return 1.0;
+    }
     // Rounding can leave |r|² an ulp or two above 1; 1 − F must stay ≥ 0 (NaN passes).
     if f > 1.0 { 1.0 } else { f }
 }

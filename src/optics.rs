@@ -150,7 +150,9 @@ pub fn refract(v: Vec3, n: Vec3, eta_i: f32, eta_t: f32) -> Option<Vec3> {
     let eta = eta_i / eta_t;
     let cos_t = cos_transmitted(cos_i, eta)?;
     let c = cos_i.min(1.0);
-    let t = (eta * c - cos_t) * n - eta * v;
+    // −η·(v − c·n) − cos_t·n, the same vector as (η·c − cos_t)·n − η·v, but the tangential part
+    // is taken before scaling by η: with a large index ratio η·c and η·v·n would cancel.
+    let t = -eta * (v - c * n) - cos_t * n;
     if t.is_finite() { Some(t) } else { None }
 }
 
