@@ -156,10 +156,11 @@ pub fn refract(v: Vec3, n: Vec3, eta_i: f32, eta_t: f32) -> Option<Vec3> {
     let eta = eta_i / eta_t;
     let cos_t = cos_transmitted(cos_i, eta)?;
     let c = cos_i.min(1.0);
-    let t = (eta * c - cos_t) * n - eta * v;
-    // The formula is unit length up to rounding, which η amplifies (the tangential part
-    // c·n − v carries an ulp of error times η). Renormalize only when that shows, so ordinary
-    // indices keep the exact formula.
+    // −η·(v − c·n) − cos_t·n, the same vector as (η·c − cos_t)·n − η·v, but the tangential part
+    // is taken before scaling by η: with a large index ratio η·c and η·v·n would cancel.
+    let t = -eta * (v - c * n) - cos_t * n;
+    // Unit length up to rounding, which η still amplifies; renormalize only when that shows, so
+    // ordinary indices keep the exact formula.
     let l2 = t.length_squared();
     if !l2.is_finite() || l2 == 0.0 {
         return None;
