@@ -67,7 +67,7 @@ pub use material::{Material, MaterialError, SpecularLobe, TransmissionLobe};
 pub use offset::Offset;
 pub use optics::{half_vector, ior, reflect, refract, transmission_half_vector};
 pub use record::RayTree;
-pub use shading::{ShadingGeometry, Terms};
+pub use shading::{PowerMethod, ShadingGeometry, Terms};
 pub use trace::{
     Bottom, Counters, HallShader, Hit, Medium, PhongShader, Ray, Scene, Settings, Shader, Trace,
     TraceError, Tracer,

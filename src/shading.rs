@@ -165,7 +165,8 @@ pub struct LightTerms {
     pub diffuse: Rgb,
 }
 
-/// Returns x^n for a lobe value x, with x clamped to \[0, 1\] first (NaN becomes 0).
+/// Returns x^n for a lobe value x, with x clamped to \[0, 1\] first (NaN becomes 0), by
+/// `powf`: [`PowerMethod::Powf`].
 ///
 /// `n = 0` gives 1 for every x, including 0 (a flat lobe: callers gate on the hemisphere);
 /// `n = ∞` gives 1 at x = 1 and 0 elsewhere; negative or NaN `n` is treated as 0.
@@ -179,19 +180,111 @@ pub fn specular_power(x: f32, n: f32) -> f32 {
     x.powf(n)
 }
 
+/// How the Hall shader raises a lobe cosine to the highlight exponent: a choice of the
+/// shader ([`crate::HallShader::power`]), not of the material, because it is an approximation
+/// of one model, not a different model.
+///
+/// Every method clamps x to \[0, 1\] (NaN to 0), gives 1 for `n ≤ 0` or NaN `n` (the flat
+/// lobe of [`specular_power`]), 1 at x = 1 and 0 at x = 0 for n > 0, and never NaN or a value
+/// outside \[0, 1\]. Errors below are the largest absolute difference from the f64 oracle's
+/// exp(n ln x) over x in \[0, 1\] (10⁵ points) for n in {1, 2, 5, 10, 50, 80, 300, 1000} and
+/// non-integral 12.5, measured by `tests/power_methods.rs`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum PowerMethod {
+    /// `f32::powf`: [`specular_power`]. Measured error ≤ 2.4e-7 (one or two f32 ulps of 1).
+    #[default]
+    Powf,
+    /// Exponentiation by squaring when n is an integer no larger than [`INTEGER_POWER_MAX`]
+    /// (at most 2·log2(n) multiplies), `powf` otherwise: [`specular_power_integer`].
+    /// Measured error ≤ 4e-7 for integral n (rounding of up to ~20 products), identical to
+    /// `powf` for the others.
+    Integer,
+    /// Schlick's (1994) rational approximation t / (n − n·t + t):
+    /// [`specular_power_schlick`]. One division and no transcendental, but a different curve:
+    /// it matches x^n at 0 and 1 and has heavier tails (the lobe is wider at half height).
+    /// Measured error: 0 at n = 1, about 0.1 at n = 2 and 0.17 to 0.18 for n ≥ 5 (the
+    /// largest difference sits at x where x^n ≈ 0.2..0.3).
+    Schlick,
+}
+
+/// The largest exponent [`PowerMethod::Integer`] handles by squaring; larger or non-integral
+/// exponents use `powf`.
+pub const INTEGER_POWER_MAX: f32 = 4096.0;
+
+/// Returns x^n by exponentiation by squaring when `n` is an integer in (0,
+/// [`INTEGER_POWER_MAX`]\], by `powf` otherwise; x clamped to \[0, 1\] (NaN to 0), the edge
+/// cases of [`specular_power`].
+#[inline]
+#[must_use]
+pub fn specular_power_integer(x: f32, n: f32) -> f32 {
+    let x = x.max(0.0).min(1.0);
+    if !(n > 0.0) {
+        return 1.0;
+    }
+    if n <= INTEGER_POWER_MAX && n == n.trunc() {
+        let mut e = n as u32;
+        let mut base = x;
+        let mut acc = 1.0f32;
+        while e > 0 {
+            if e & 1 == 1 {
+                acc *= base;
+            }
+            base *= base;
+            e >>= 1;
+        }
+        return acc;
+    }
+    x.powf(n)
+}
+
+/// Returns Schlick's rational approximation of x^n, t / (n − n·t + t) with t = x clamped to
+/// \[0, 1\] (NaN to 0), exact at t = 0 and t = 1 and for n = 1.
+///
+/// `n ≤ 0` or NaN gives 1 (the flat lobe, so the 0/0 of t = 0, n = 0 never arises); `n = ∞`
+/// gives 1 at t = 1 and 0 elsewhere (the formula would give ∞/∞). For t in \[0, 1\] and
+/// finite n > 0 the denominator n(1 − t) + t·1 is a convex combination of n and 1, so it is at
+/// least min(n, 1) > 0: no division by zero, and the result lies in \[0, 1\].
+#[inline]
+#[must_use]
+pub fn specular_power_schlick(x: f32, n: f32) -> f32 {
+    let t = x.max(0.0).min(1.0);
+    if !(n > 0.0) {
+        return 1.0;
+    }
+    if n == f32::INFINITY {
+        return if t == 1.0 { 1.0 } else { 0.0 };
+    }
+    t / (n - n * t + t)
+}
+
+/// Returns x^n by `method`: [`specular_power`], [`specular_power_integer`] or
+/// [`specular_power_schlick`].
+#[inline]
+#[must_use]
+pub fn specular_power_with(x: f32, n: f32, method: PowerMethod) -> f32 {
+    match method {
+        PowerMethod::Powf => specular_power(x, n),
+        PowerMethod::Integer => specular_power_integer(x, n),
+        PowerMethod::Schlick => specular_power_schlick(x, n),
+    }
+}
+
 /// Returns the reflected-highlight lobe of `m` for a light in direction `l` on the viewer's
 /// side: (N·H)^n or Phong's (R·V)^n, clamped at 0. The second value is the cosine L·H at which
 /// Fsr is evaluated (for both lobes, as in Hall's code).
 #[inline]
-fn reflection_lobe(m: &Material, g: &ShadingGeometry, l: Vec3) -> (f32, f32) {
+fn reflection_lobe(m: &Material, g: &ShadingGeometry, l: Vec3, p: PowerMethod) -> (f32, f32) {
     match m.specular_lobe {
         SpecularLobe::HalfVector => {
             let h = half_vector(g.v, l);
-            (specular_power(g.n.dot(h), m.n), l.dot(h))
+            (specular_power_with(g.n.dot(h), m.n, p), l.dot(h))
         }
         SpecularLobe::Phong => {
             let r = reflect(l, g.n);
-            (specular_power(r.dot(g.v), m.n), l.dot(half_vector(g.v, l)))
+            (
+                specular_power_with(r.dot(g.v), m.n, p),
+                l.dot(half_vector(g.v, l)),
+            )
         }
     }
 }
@@ -200,15 +293,20 @@ fn reflection_lobe(m: &Material, g: &ShadingGeometry, l: Vec3) -> (f32, f32) {
 /// and the cosine at which Fst is evaluated (L·H'; for the Phong-like lobe, which has no facet,
 /// |N·L|, which equals L·H' at the lobe's peak), or `None` when there is no transmitted highlight.
 #[inline]
-fn transmission_lobe(m: &Material, g: &ShadingGeometry, l: Vec3) -> Option<(f32, f32)> {
+fn transmission_lobe(
+    m: &Material,
+    g: &ShadingGeometry,
+    l: Vec3,
+    p: PowerMethod,
+) -> Option<(f32, f32)> {
     match m.transmission_lobe {
         TransmissionLobe::HalfVector => {
             let h = transmission_half_vector(g.v, l, g.eta_v, g.eta_t)?;
-            Some((specular_power(-g.n.dot(h), m.n_t), l.dot(h)))
+            Some((specular_power_with(-g.n.dot(h), m.n_t, p), l.dot(h)))
         }
         TransmissionLobe::Phong => {
             let t = refract(g.v, g.n, g.eta_v, g.eta_t)?;
-            Some((specular_power(t.dot(l), m.n_t), -g.n.dot(l)))
+            Some((specular_power_with(t.dot(l), m.n_t, p), -g.n.dot(l)))
         }
     }
 }
@@ -219,6 +317,18 @@ fn transmission_lobe(m: &Material, g: &ShadingGeometry, l: Vec3) -> Option<(f32,
 #[inline]
 #[must_use]
 pub fn light_terms(m: &Material, g: &ShadingGeometry, light: &LightSample) -> LightTerms {
+    light_terms_with(m, g, light, PowerMethod::Powf)
+}
+
+/// As [`light_terms`], with the highlight exponents taken by `power`.
+#[inline]
+#[must_use]
+pub fn light_terms_with(
+    m: &Material,
+    g: &ShadingGeometry,
+    light: &LightSample,
+    power: PowerMethod,
+) -> LightTerms {
     let mut out = LightTerms::default();
     if light.intensity.is_black() {
         return out;
@@ -229,7 +339,7 @@ pub fn light_terms(m: &Material, g: &ShadingGeometry, light: &LightSample) -> Li
             out.diffuse = light.intensity * m.fdr * (m.kdr * n_dot_l.min(1.0));
         }
         if m.reflects() {
-            let (lobe, cos_f) = reflection_lobe(m, g, light.l);
+            let (lobe, cos_f) = reflection_lobe(m, g, light.l, power);
             if lobe > 0.0 {
                 let f = m.fsr.reflectance(cos_f, g.eta_v, g.eta_t);
                 out.specular_reflection = light.intensity * f * (m.ksr * lobe);
@@ -237,7 +347,7 @@ pub fn light_terms(m: &Material, g: &ShadingGeometry, light: &LightSample) -> Li
         }
     } else if n_dot_l < 0.0
         && m.transmits()
-        && let Some((lobe, cos_f)) = transmission_lobe(m, g, light.l)
+        && let Some((lobe, cos_f)) = transmission_lobe(m, g, light.l, power)
         && lobe > 0.0
     {
         // The light travels from its side (eta_t) toward the viewer's (eta_v).
@@ -254,13 +364,24 @@ pub fn specular_reflection_from_lights(
     g: &ShadingGeometry,
     lights: &[LightSample],
 ) -> Rgb {
+    specular_reflection_from_lights_with(m, g, lights, PowerMethod::Powf)
+}
+
+/// As [`specular_reflection_from_lights`], with the exponent taken by `power`.
+#[must_use]
+pub fn specular_reflection_from_lights_with(
+    m: &Material,
+    g: &ShadingGeometry,
+    lights: &[LightSample],
+    power: PowerMethod,
+) -> Rgb {
     if !m.reflects() {
         return Rgb::BLACK;
     }
     let mut sum = Rgb::BLACK;
     for s in lights {
         if g.n.dot(s.l) > 0.0 && !s.intensity.is_black() {
-            let (lobe, cos_f) = reflection_lobe(m, g, s.l);
+            let (lobe, cos_f) = reflection_lobe(m, g, s.l, power);
             if lobe > 0.0 {
                 sum += s.intensity * m.fsr.reflectance(cos_f, g.eta_v, g.eta_t) * lobe;
             }
@@ -277,6 +398,17 @@ pub fn specular_transmission_from_lights(
     g: &ShadingGeometry,
     lights: &[LightSample],
 ) -> Rgb {
+    specular_transmission_from_lights_with(m, g, lights, PowerMethod::Powf)
+}
+
+/// As [`specular_transmission_from_lights`], with the exponent taken by `power`.
+#[must_use]
+pub fn specular_transmission_from_lights_with(
+    m: &Material,
+    g: &ShadingGeometry,
+    lights: &[LightSample],
+    power: PowerMethod,
+) -> Rgb {
     if !m.transmits() {
         return Rgb::BLACK;
     }
@@ -284,7 +416,7 @@ pub fn specular_transmission_from_lights(
     for s in lights {
         if g.n.dot(s.l) < 0.0
             && !s.intensity.is_black()
-            && let Some((lobe, cos_f)) = transmission_lobe(m, g, s.l)
+            && let Some((lobe, cos_f)) = transmission_lobe(m, g, s.l, power)
             && lobe > 0.0
         {
             sum += s.intensity * m.fst.transmittance(cos_f, g.eta_t, g.eta_v) * lobe;
@@ -413,6 +545,19 @@ pub fn shade_local(
     visibility: &[Rgb],
     ia: Rgb,
 ) -> Terms {
+    shade_local_with(m, g, lights, visibility, ia, PowerMethod::Powf)
+}
+
+/// As [`shade_local`], with the highlight exponents taken by `power`.
+#[must_use]
+pub fn shade_local_with(
+    m: &Material,
+    g: &ShadingGeometry,
+    lights: &[LightSample],
+    visibility: &[Rgb],
+    ia: Rgb,
+    power: PowerMethod,
+) -> Terms {
     let mut t = Terms {
         ambient: ambient(m, ia),
         ..Terms::default()
@@ -423,7 +568,7 @@ pub fn shade_local(
             intensity: s.intensity * vis,
             ..*s
         };
-        let lt = light_terms(m, g, &s);
+        let lt = light_terms_with(m, g, &s, power);
         t.specular_reflection_lights += lt.specular_reflection;
         t.specular_transmission_lights += lt.specular_transmission;
         t.diffuse_lights += lt.diffuse;

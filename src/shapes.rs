@@ -557,3 +557,65 @@ pub fn default_scene(scale: f32) -> (ListScene, Camera) {
     );
     (scene, camera)
 }
+
+/// Returns the glass-heavy scene of the benches and the trade-off chart: the default scene's
+/// floor, lights and sky, with nested dielectrics that keep rays bouncing inside glass.
+///
+/// - A large crown-glass ball holding an off-centre air bubble and a small diamond (nested
+///   media: glass → air and glass → diamond). Rays inside the glass meet the bubble beyond
+///   the critical angle (41° for glass to air) and are totally internally reflected.
+/// - A hollow ball of smoked glass: a thin shell (outer radius 0.8, inner 0.7, air inside),
+///   whose wall traps rays by repeated total internal reflection until the glass absorbs them.
+/// - A solid diamond ball (critical angle 24°) and a mirror ball behind, so that the glass is
+///   seen in a mirror and the mirror through the glass.
+///
+/// Every length is multiplied by `scale`, and interior attenuation is rescaled so that the
+/// picture is the same at every scale, as in [`default_scene`]. With the default settings
+/// most pixels through the glass reach depth 12; see `benches/trace.rs` for the cost.
+#[must_use]
+pub fn glass_scene(scale: f32) -> (ListScene, Camera) {
+    let s = scale;
+    let (mut scene, camera) = default_scene(scale);
+    // Keep the floor (the first shape) and replace the spheres.
+    scene.shapes.truncate(1);
+    let tint = |t: Rgb| Attenuation::Exponential(t.map(|t| t.powf(1.0 / s)));
+    let glass = Material {
+        tt: tint(Rgb::new(0.85, 0.95, 0.9)),
+        ..Material::glass()
+    };
+    let air = Material::dielectric(crate::optics::ior::VACUUM, Attenuation::None);
+    // The shell's wall traps rays by total internal reflection for ever (the angle of a chord
+    // is the same at each bounce): a smoked glass ends them within a dozen bounces or so, so
+    // that a finite tree converges.
+    let smoked = Material {
+        tt: tint(Rgb::new(0.25, 0.3, 0.35)),
+        ..Material::glass()
+    };
+    let diamond = Material {
+        tt: tint(Rgb::new(0.95, 0.95, 0.99)),
+        ..Material::diamond()
+    };
+    let mirror = Material {
+        n: 300.0,
+        ..Material::mirror()
+    };
+    let ball = |c: Vec3, r: f32, m: Material| {
+        Shape::Sphere(Sphere {
+            center: c * s,
+            radius: r * s,
+            surface: Surface::Uniform(m),
+        })
+    };
+    let big = Vec3::new(-0.7, 1.4, 0.9);
+    let shell = Vec3::new(1.45, 0.8, 1.6);
+    scene.shapes.extend([
+        ball(big, 1.4, glass),
+        ball(big + Vec3::new(0.35, 0.2, 0.3), 0.6, air),
+        ball(big + Vec3::new(-0.5, -0.35, -0.2), 0.35, diamond),
+        ball(shell, 0.8, smoked),
+        ball(shell, 0.7, air),
+        ball(Vec3::new(2.2, 0.7, -0.6), 0.7, diamond),
+        ball(Vec3::new(-1.2, 1.5, -2.8), 1.5, mirror),
+    ]);
+    (scene, camera)
+}

@@ -45,7 +45,7 @@ use crate::material::Material;
 use crate::offset::Offset;
 use crate::optics::{ior, reflect, refract};
 use crate::record::{Outcome, Recorder, TreeNode};
-use crate::shading::{self, LightTerms, ShadingGeometry, Terms};
+use crate::shading::{self, LightTerms, PowerMethod, ShadingGeometry, Terms};
 use glam::Vec3;
 
 /// No setting of [`Settings::max_depth`] can exceed this.
@@ -235,14 +235,33 @@ pub trait Shader: Sync {
 }
 
 /// The Hall & Greenberg shader: the crate's [`shading`] functions, as the material chooses its
-/// Fresnel factors and lobes.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct HallShader;
+/// Fresnel factors and lobes, with the highlight exponent taken by `power`.
+///
+/// `HallShader::default()` (also [`HallShader::POWF`]) is what [`Tracer::new`] uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct HallShader {
+    /// How (N·H)^n and (−N·H')^n' are computed: an approximation of the one model, chosen per
+    /// tracer rather than per material. [`PowerMethod::Powf`] by default.
+    pub power: PowerMethod,
+}
+
+impl HallShader {
+    /// The default shader: exponents by `powf`.
+    pub const POWF: Self = Self {
+        power: PowerMethod::Powf,
+    };
+
+    /// Returns the shader with the given power method.
+    #[must_use]
+    pub const fn with_power(power: PowerMethod) -> Self {
+        Self { power }
+    }
+}
 
 impl Shader for HallShader {
     #[inline]
     fn light_terms(&self, m: &Material, g: &ShadingGeometry, light: &LightSample) -> LightTerms {
-        shading::light_terms(m, g, light)
+        shading::light_terms_with(m, g, light, self.power)
     }
     #[inline]
     fn ambient(&self, m: &Material, _g: &ShadingGeometry, ia: Rgb) -> Rgb {
@@ -596,7 +615,7 @@ impl Tracer<HallShader> {
     /// # Errors
     /// As [`Settings::validate`]. `max_depth` above [`MAX_DEPTH_CAP`] is clamped, not an error.
     pub fn new(settings: Settings) -> Result<Self, TraceError> {
-        Self::with_shader(settings, HallShader)
+        Self::with_shader(settings, HallShader::POWF)
     }
 }
 

@@ -25,9 +25,14 @@
 //! `eta_t` (far side). Edge cases (TIR, index match, grazing angles, exponents 0 and ∞) follow the
 //! documentation of the f32 functions; each function here says which rule it applies.
 //!
+//! [`render`] builds on these terms an f64 reference renderer for whole images (f64 copies of
+//! the example shapes and a plain recursive tree).
+//!
 //! It is deliberately plain and slow: no gating on zero coefficients, no fast paths, every
 //! material converted to f64 on each call if the caller does it there. Do not use it on a hot
 //! path.
+
+pub mod render;
 
 use crate::attenuation::Attenuation;
 use crate::color::Rgb;

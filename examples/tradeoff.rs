@@ -1,0 +1,1087 @@
+//! Speed against accuracy: renders three scenes under configurations of the model's
+//! approximations, times them and measures their error against the f64 reference renderer
+//! (`hall::reference::render`), and writes the chart, the CSV and the markdown table.
+//!
+//! `cargo run --release --example tradeoff -- --help` lists the flags.
+//!
+//! Method. One factor at a time around the default configuration (`Settings::default()`, the
+//! Hall shader with `powf`, the scenes' own Fresnel and attenuation), plus named presets.
+//! Every render is single-threaded; its time is the median of several runs, and the spread
+//! (min..max) is kept in the CSV. Error is per pixel in linear RGB against the f64 reference
+//! at the same sample positions: MAE is the mean over pixels and channels of |f32 − f64|, the
+//! pixel error the largest channel difference, and p99.9 its 99.9th percentile. Model choices
+//! (constant Fresnel, the attenuation form, Phong against Hall lobes, the lecture's Phong
+//! shader) change the model, not its accuracy: they go in a separate table of how much the
+//! image changes against the default f32 render, and what they cost.
+
+use hall::reference::render::Reference;
+use hall::shapes::{self, Camera, ListScene};
+use hall::{
+    Attenuation, Counters, Fresnel, HallShader, Offset, PhongShader, PowerMethod, Rgb, Settings,
+    Shader, SpecularLobe, Tracer, TransmissionLobe,
+};
+use plotters::prelude::*;
+use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+const HELP: &str = "\
+tradeoff: hall's speed against accuracy chart
+
+USAGE: cargo run --release --example tradeoff -- [FLAGS]
+
+  --quick        CI-sized run: 160x120, 1 timing run per configuration, fewer configurations
+  --size WxH     image size (default 320x240)
+  --samples N    samples per pixel on the fixed grid of shapes::render_pixel (default 1)
+  --runs N       timing runs per configuration, the median is kept (default 5)
+  --out DIR      where to write tradeoff.{png,csv,md} and acne.png (default docs)
+  --help         this text";
+
+struct Args {
+    w: u32,
+    h: u32,
+    samples: u32,
+    runs: usize,
+    quick: bool,
+    out: PathBuf,
+}
+
+fn parse() -> Result<Args, String> {
+    let mut a = Args {
+        w: 320,
+        h: 240,
+        samples: 1,
+        runs: 5,
+        quick: false,
+        out: PathBuf::from("docs"),
+    };
+    let mut size_set = false;
+    let mut runs_set = false;
+    let mut it = std::env::args().skip(1);
+    while let Some(f) = it.next() {
+        let mut val = |name: &str| it.next().ok_or(format!("{name} needs a value"));
+        match f.as_str() {
+            "--help" | "-h" => {
+                println!("{HELP}");
+                std::process::exit(0);
+            }
+            "--quick" => a.quick = true,
+            "--size" => {
+                let v = val("--size")?;
+                let (w, h) = v.split_once('x').ok_or("--size needs WxH")?;
+                a.w = w.parse().map_err(|e| format!("--size: {e}"))?;
+                a.h = h.parse().map_err(|e| format!("--size: {e}"))?;
+                size_set = true;
+            }
+            "--samples" => a.samples = val("--samples")?.parse().map_err(|e| format!("{e}"))?,
+            "--runs" => {
+                a.runs = val("--runs")?.parse().map_err(|e| format!("{e}"))?;
+                runs_set = true;
+            }
+            "--out" => a.out = PathBuf::from(val("--out")?),
+            other => return Err(format!("unknown flag {other} (try --help)")),
+        }
+    }
+    if a.quick {
+        if !size_set {
+            (a.w, a.h) = (160, 120);
+        }
+        if !runs_set {
+            a.runs = 1;
+        }
+    }
+    if a.w == 0 || a.h == 0 || a.runs == 0 {
+        return Err("--size and --runs must be positive".into());
+    }
+    Ok(a)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Configurations
+
+#[derive(Clone, Copy, PartialEq)]
+enum FresnelChoice {
+    /// The scene's own choice (exact dielectric on the glass).
+    Scene,
+    /// Schlick's approximation wherever the scene has the exact dielectric.
+    Schlick,
+    /// A constant: the dielectric's value at normal incidence (model choice).
+    Constant,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum AttenChoice {
+    Scene,
+    None,
+    Glassner,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Lobes {
+    Hall,
+    /// Phong's (R·V)^n and the Phong-like (T·L)^n' in the Hall shader.
+    Phong,
+    /// The lecture's assignment equation ([`PhongShader`]).
+    PhongShader,
+}
+
+#[derive(Clone)]
+struct Config {
+    name: String,
+    /// Which factor it varies: default, fresnel, power, depth, epsilon, offset, preset, model.
+    group: &'static str,
+    settings: Settings,
+    power: PowerMethod,
+    fresnel: FresnelChoice,
+    atten: AttenChoice,
+    lobes: Lobes,
+}
+
+impl Config {
+    fn default_config() -> Self {
+        Self {
+            name: "default".into(),
+            group: "default",
+            settings: Settings::default(),
+            power: PowerMethod::Powf,
+            fresnel: FresnelChoice::Scene,
+            atten: AttenChoice::Scene,
+            lobes: Lobes::Hall,
+        }
+    }
+    fn vary(group: &'static str, name: &str, f: impl FnOnce(&mut Config)) -> Self {
+        let mut c = Self::default_config();
+        c.group = group;
+        c.name = name.into();
+        f(&mut c);
+        c
+    }
+}
+
+fn chart_configs(quick: bool) -> Vec<Config> {
+    let mut v = vec![Config::default_config()];
+    v.push(Config::vary("fresnel", "fresnel=schlick", |c| {
+        c.fresnel = FresnelChoice::Schlick
+    }));
+    for (n, p) in [
+        ("power=integer", PowerMethod::Integer),
+        ("power=schlick", PowerMethod::Schlick),
+    ] {
+        v.push(Config::vary("power", n, |c| c.power = p));
+    }
+    let depths: &[u32] = if quick {
+        &[1, 2, 4, 12]
+    } else {
+        &[1, 2, 3, 4, 6, 8, 12]
+    };
+    for &d in depths {
+        v.push(Config::vary("depth", &format!("depth={d},eps=0"), |c| {
+            c.settings.max_depth = d;
+            c.settings.epsilon = 0.0;
+        }));
+    }
+    let eps: &[(f32, &str)] = if quick {
+        &[(1.0 / 64.0, "1/64"), (1.0 / 1024.0, "1/1024")]
+    } else {
+        &[
+            (1.0 / 16.0, "1/16"),
+            (1.0 / 64.0, "1/64"),
+            (1.0 / 256.0, "1/256"),
+            (1.0 / 1024.0, "1/1024"),
+            (1.0 / 4096.0, "1/4096"),
+        ]
+    };
+    for &(e, s) in eps {
+        v.push(Config::vary("epsilon", &format!("eps={s},depth=32"), |c| {
+            c.settings.max_depth = 32;
+            c.settings.epsilon = e;
+        }));
+    }
+    for (n, o) in [
+        ("offset=fixed:1e-4", Offset::Fixed(1e-4)),
+        ("offset=fixed:1e-2", Offset::Fixed(1e-2)),
+    ] {
+        v.push(Config::vary("offset", n, |c| c.settings.offset = o));
+    }
+    // Presets: from everything exact to everything approximated.
+    v.push(Config::vary("preset", "preset:exact", |c| {
+        c.settings.max_depth = hall::reference::render::REFERENCE_DEPTH;
+        c.settings.epsilon = 0.0;
+    }));
+    v.push(Config::vary("preset", "preset:balanced", |c| {
+        c.power = PowerMethod::Integer;
+        c.settings.epsilon = 1.0 / 256.0;
+        c.settings.max_depth = 8;
+    }));
+    v.push(Config::vary("preset", "preset:fast", |c| {
+        c.power = PowerMethod::Integer;
+        c.fresnel = FresnelChoice::Schlick;
+        c.settings.epsilon = 1.0 / 64.0;
+        c.settings.max_depth = 6;
+    }));
+    v.push(Config::vary("preset", "preset:preview", |c| {
+        c.power = PowerMethod::Schlick;
+        c.fresnel = FresnelChoice::Schlick;
+        c.settings.epsilon = 1.0 / 16.0;
+        c.settings.max_depth = 2;
+    }));
+    v
+}
+
+fn model_configs() -> Vec<Config> {
+    vec![
+        Config::vary("model", "fresnel=constant", |c| {
+            c.fresnel = FresnelChoice::Constant
+        }),
+        Config::vary("model", "attenuation=none", |c| c.atten = AttenChoice::None),
+        Config::vary("model", "attenuation=glassner", |c| {
+            c.atten = AttenChoice::Glassner
+        }),
+        Config::vary("model", "lobes=phong", |c| c.lobes = Lobes::Phong),
+        Config::vary("model", "shader=phong (lecture)", |c| {
+            c.lobes = Lobes::PhongShader
+        }),
+    ]
+}
+
+/// Returns the scene as configuration `c` models it.
+fn prepare(scene: &ListScene, c: &Config) -> ListScene {
+    let mut s = scene.clone();
+    s.map_materials(|m| {
+        let ior = m.ior;
+        for (f, reflect) in [(&mut m.fsr, true), (&mut m.fst, false)] {
+            if *f == Fresnel::Dielectric {
+                match c.fresnel {
+                    FresnelChoice::Scene => {}
+                    FresnelChoice::Schlick => *f = Fresnel::Schlick,
+                    FresnelChoice::Constant => {
+                        let f0 = hall::fresnel::f0_from_indices(1.0, ior);
+                        *f = Fresnel::Constant(Rgb::splat(if reflect { f0 } else { 1.0 - f0 }));
+                    }
+                }
+            }
+        }
+        for a in [&mut m.tr, &mut m.tt] {
+            match (c.atten, *a) {
+                (AttenChoice::None, _) => *a = Attenuation::None,
+                // The same fraction left after one unit: 1/(1 + a) = T.
+                (AttenChoice::Glassner, Attenuation::Exponential(t)) => {
+                    *a = Attenuation::Glassner(t.map(|t| 1.0 / t.max(1e-6) - 1.0))
+                }
+                _ => {}
+            }
+        }
+        if c.lobes == Lobes::Phong {
+            m.specular_lobe = SpecularLobe::Phong;
+            m.transmission_lobe = TransmissionLobe::Phong;
+        }
+    });
+    s
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rendering
+
+struct Image {
+    px: Vec<[f64; 3]>,
+    counters: Counters,
+}
+
+fn render_with<Sh: Shader>(
+    t: &Tracer<Sh>,
+    scene: &ListScene,
+    cam: &Camera,
+    (w, h): (u32, u32),
+    spp: u32,
+    parallel: bool,
+) -> Image {
+    let pixel = |x: u32, y: u32| {
+        let p = shapes::render_pixel(t, scene, cam, (x, y), (w, h), spp);
+        (p.color, p.counters)
+    };
+    let out: Vec<(Rgb, Counters)> = if parallel {
+        (0..h)
+            .into_par_iter()
+            .flat_map_iter(|y| (0..w).map(move |x| pixel(x, y)))
+            .collect()
+    } else {
+        (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|(x, y)| pixel(x, y))
+            .collect()
+    };
+    let mut counters = Counters::default();
+    for (_, c) in &out {
+        counters.add(c);
+    }
+    Image {
+        px: out
+            .iter()
+            .map(|(c, _)| [f64::from(c.r), f64::from(c.g), f64::from(c.b)])
+            .collect(),
+        counters,
+    }
+}
+
+fn render_f32(c: &Config, scene: &ListScene, cam: &Camera, size: (u32, u32), spp: u32) -> Image {
+    match c.lobes {
+        Lobes::PhongShader => {
+            let t = Tracer::with_shader(c.settings, PhongShader).expect("valid settings");
+            render_with(&t, scene, cam, size, spp, false)
+        }
+        _ => {
+            let t = Tracer::with_shader(c.settings, HallShader::with_power(c.power))
+                .expect("valid settings");
+            render_with(&t, scene, cam, size, spp, false)
+        }
+    }
+}
+
+fn render_reference(r: &Reference, (w, h): (u32, u32), spp: u32) -> Image {
+    let mut counters = Counters::default();
+    let mut px = Vec::with_capacity((w * h) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            let c = r.render_pixel((x, y), (w, h), spp, &mut counters);
+            px.push(c.to_array());
+        }
+    }
+    Image { px, counters }
+}
+
+/// Runs `f` up to `runs` times after one warm-up run (which is kept as a timed run when it
+/// took over a second), stopping early once 8 s have been spent and two runs are in; returns
+/// the last result and the median, min and max seconds.
+fn timed<T>(runs: usize, mut f: impl FnMut() -> T) -> (T, f64, f64, f64) {
+    let mut times = Vec::with_capacity(runs);
+    let t0 = Instant::now();
+    let mut last = Some(f());
+    let first = t0.elapsed().as_secs_f64();
+    if first > 1.0 {
+        times.push(first);
+    }
+    let mut spent = first;
+    while times.len() < runs && !(spent > 8.0 && times.len() >= 2) {
+        let t0 = Instant::now();
+        last = Some(f());
+        let t = t0.elapsed().as_secs_f64();
+        spent += t;
+        times.push(t);
+    }
+    times.sort_by(f64::total_cmp);
+    let med = times[times.len() / 2];
+    (
+        last.expect("runs > 0"),
+        med,
+        times[0],
+        times[times.len() - 1],
+    )
+}
+
+/// Returns (MAE, p99.9 pixel error) of `a` against `b`.
+fn errors(a: &Image, b: &Image) -> (f64, f64) {
+    let mut sum = 0.0;
+    let mut per_pixel: Vec<f64> =
+        a.px.iter()
+            .zip(&b.px)
+            .map(|(p, q)| {
+                let d = [0, 1, 2].map(|k| (p[k] - q[k]).abs());
+                sum += d[0] + d[1] + d[2];
+                d[0].max(d[1]).max(d[2])
+            })
+            .collect();
+    per_pixel.sort_by(f64::total_cmp);
+    let k = ((per_pixel.len() as f64) * 0.999).ceil() as usize;
+    let p999 = per_pixel[k.clamp(1, per_pixel.len()) - 1];
+    (sum / (3.0 * a.px.len() as f64), p999)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenes
+
+/// The default scene with every material made Lambertian (mirrors and glass become a light
+/// gray): no secondary rays at all.
+fn diffuse_scene() -> (ListScene, Camera) {
+    let (mut s, c) = shapes::default_scene(1.0);
+    s.map_materials(|m| {
+        let color = if m.kdr > 0.0 && !m.fdr.is_black() {
+            m.fdr
+        } else {
+            Rgb::splat(0.7)
+        };
+        *m = hall::Material::matte(color);
+    });
+    (s, c)
+}
+
+struct Row {
+    scene: &'static str,
+    cfg: Config,
+    time: f64,
+    tmin: f64,
+    tmax: f64,
+    mae: f64,
+    p999: f64,
+    rays: u64,
+    nodes: u64,
+    pareto: bool,
+}
+
+fn mark_pareto(rows: &mut [Row]) {
+    // A point is on the front when no other is at least as fast and at least as accurate
+    // (by MAE), and strictly better in one.
+    let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.time, r.mae)).collect();
+    for (i, r) in rows.iter_mut().enumerate() {
+        let (t, e) = pts[i];
+        r.pareto = !pts
+            .iter()
+            .enumerate()
+            .any(|(j, &(tj, ej))| j != i && tj <= t && ej <= e && (tj < t || ej < e));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Output
+
+fn fmt_e(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+const GROUP_COLORS: [(&str, RGBColor); 8] = [
+    ("default", RGBColor(0, 0, 0)),
+    ("fresnel", RGBColor(214, 39, 40)),
+    ("power", RGBColor(255, 127, 14)),
+    ("depth", RGBColor(31, 119, 180)),
+    ("epsilon", RGBColor(44, 160, 44)),
+    ("offset", RGBColor(148, 103, 189)),
+    ("preset", RGBColor(140, 86, 75)),
+    ("reference", RGBColor(227, 119, 194)),
+];
+
+fn group_color(g: &str) -> RGBColor {
+    GROUP_COLORS
+        .iter()
+        .find(|(n, _)| *n == g)
+        .map_or(RGBColor(90, 90, 90), |(_, c)| *c)
+}
+
+type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+fn draw_chart(
+    path: &std::path::Path,
+    rows: &[Row],
+    refs: &[(&'static str, f64)],
+    scenes: &[&'static str],
+) -> DrawResult {
+    let (w, h) = (1500u32, 560u32);
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (title, body) = root.split_vertically(40);
+        title.draw(&Text::new(
+            "hall: render time against error vs the f64 reference (one factor at a time; \
+             line = Pareto front; pink square on the time axis = the f64 reference)",
+            (12, 12),
+            ("sans-serif", 17).into_font(),
+        ))?;
+        let panels = body.split_evenly((1, scenes.len()));
+        for (panel, scene) in panels.iter().zip(scenes) {
+            let rs: Vec<&Row> = rows.iter().filter(|r| r.scene == *scene).collect();
+            let ref_t = refs.iter().find(|(s, _)| s == scene).map_or(1.0, |r| r.1);
+            let tmin = rs.iter().map(|r| r.time).fold(ref_t, f64::min) / 1.6;
+            let tmax = rs.iter().map(|r| r.time).fold(ref_t, f64::max) * 1.6;
+            let pos: Vec<f64> = rs.iter().map(|r| r.mae).filter(|&e| e > 0.0).collect();
+            let emin = pos.iter().copied().fold(f64::INFINITY, f64::min).max(1e-12);
+            let emax = pos.iter().copied().fold(0.0, f64::max).max(emin * 10.0);
+            // The bottom of the axis is the reference's own row (error 0 on a log axis).
+            let floor = emin / 8.0;
+            let mut chart = ChartBuilder::on(panel)
+                .caption(format!("{scene} scene"), ("sans-serif", 18))
+                .margin(10)
+                .x_label_area_size(42)
+                .y_label_area_size(62)
+                .build_cartesian_2d((tmin..tmax).log_scale(), (floor..emax * 3.0).log_scale())?;
+            chart
+                .configure_mesh()
+                .x_desc("time per image, 1 thread (s)")
+                .y_desc("mean abs error, linear RGB")
+                .x_labels(6)
+                .x_label_formatter(&|x| format!("{x:.3}"))
+                .y_label_formatter(&|y| format!("{y:.0e}"))
+                .label_style(("sans-serif", 13))
+                .draw()?;
+            // Pareto front.
+            let mut front: Vec<(f64, f64)> = rs
+                .iter()
+                .filter(|r| r.pareto)
+                .map(|r| (r.time, r.mae.max(floor)))
+                .collect();
+            front.sort_by(|a, b| a.0.total_cmp(&b.0));
+            chart.draw_series(LineSeries::new(
+                front.clone(),
+                ShapeStyle::from(&RGBColor(120, 120, 120)).stroke_width(2),
+            ))?;
+            for (g, col) in GROUP_COLORS.iter().take(7) {
+                let pts: Vec<(f64, f64)> = rs
+                    .iter()
+                    .filter(|r| r.cfg.group == *g)
+                    .map(|r| (r.time, r.mae.max(floor)))
+                    .collect();
+                if pts.is_empty() {
+                    continue;
+                }
+                let col = *col;
+                chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 5, col.filled())))?
+                    .label(*g)
+                    .legend(move |(x, y)| Circle::new((x, y), 5, col.filled()));
+            }
+            for &(t, e) in &front {
+                chart.draw_series(std::iter::once(Circle::new(
+                    (t, e),
+                    8,
+                    ShapeStyle::from(&BLACK).stroke_width(1),
+                )))?;
+            }
+            // Labels for the presets and the default.
+            for r in rs
+                .iter()
+                .filter(|r| r.cfg.group == "preset" || r.cfg.group == "default")
+            {
+                let label = r.cfg.name.trim_start_matches("preset:").to_string();
+                chart.draw_series(std::iter::once(Text::new(
+                    label,
+                    (r.time * 1.06, r.mae.max(floor) * 1.25),
+                    ("sans-serif", 12).into_font(),
+                )))?;
+            }
+            let rc = group_color("reference");
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(ref_t / 1.07, floor), (ref_t * 1.07, floor * 1.5)],
+                    rc.filled(),
+                )))?
+                .label("f64 reference (error 0)")
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x - 5, y - 5), (x + 5, y + 5)], rc.filled())
+                });
+            chart.draw_series(std::iter::once(Text::new(
+                "f64 ref",
+                (ref_t / 1.5, floor * 1.8),
+                ("sans-serif", 12).into_font(),
+            )))?;
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 12))
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()?;
+        }
+        root.present()?;
+    }
+    image::save_buffer(path, &buf, w, h, image::ExtendedColorType::Rgb8)?;
+    Ok(())
+}
+
+/// The acne chart: the fraction of pixels that differ (more than 8 sRGB steps in a channel)
+/// from the scale-1 robust render, against the scene's scale, for a fixed epsilon and for the
+/// robust offset.
+fn acne(a: &Args, path: &std::path::Path, md: &mut String) -> DrawResult {
+    let (w, h) = if a.quick { (96, 72) } else { (160, 120) };
+    let scales: &[f32] = if a.quick {
+        &[1e-2, 1.0, 1e3, 1e5]
+    } else {
+        &[1e-3, 1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3, 1e4, 1e5]
+    };
+    let scene_at = |s: f32| {
+        let (mut sc, cam) = shapes::default_scene(s);
+        sc.map_materials(|m| {
+            m.tt = Attenuation::None;
+            m.tr = Attenuation::None;
+        });
+        (sc, cam)
+    };
+    let srgb = |img: &Image| -> Vec<[u8; 3]> {
+        img.px
+            .iter()
+            .map(|p| Rgb::new(p[0] as f32, p[1] as f32, p[2] as f32).to_srgb8())
+            .collect()
+    };
+    let render = |s: f32, off: Offset| {
+        let (sc, cam) = scene_at(s);
+        let c = Config::vary("offset", "acne", |c| c.settings.offset = off);
+        let t = Tracer::with_shader(c.settings, HallShader::default()).expect("settings");
+        srgb(&render_with(&t, &sc, &cam, (w, h), 1, true))
+    };
+    let base = render(1.0, Offset::Robust);
+    let frac = |img: &[[u8; 3]]| {
+        img.iter()
+            .zip(&base)
+            .filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > 8))
+            .count() as f64
+            / base.len() as f64
+    };
+    let offsets = [
+        (
+            "fixed epsilon 1e-4",
+            Offset::Fixed(1e-4),
+            RGBColor(214, 39, 40),
+        ),
+        ("robust", Offset::Robust, RGBColor(31, 119, 180)),
+    ];
+    let mut series = Vec::new();
+    md.push_str("\n## Acne against scene scale\n\n");
+    md.push_str("Fraction of pixels (of a ");
+    let _ = write!(md, "{w}x{h}");
+    md.push_str(
+        " render, attenuation off) that differ by more than 8 sRGB steps from the robust \
+         render at scale 1.\n\n| scale | fixed 1e-4 | robust |\n| --- | --- | --- |\n",
+    );
+    let mut table = vec![Vec::new(); scales.len()];
+    for (name, off, col) in offsets {
+        let mut pts = Vec::new();
+        for (i, &s) in scales.iter().enumerate() {
+            let f = frac(&render(s, off));
+            eprintln!("  acne: {name} at scale {s:e}: {:.4}", f);
+            pts.push((f64::from(s), f));
+            table[i].push(f);
+        }
+        series.push((name, col, pts));
+    }
+    for (i, &s) in scales.iter().enumerate() {
+        let _ = writeln!(md, "| {s:e} | {:.4} | {:.4} |", table[i][0], table[i][1]);
+    }
+    let (cw, ch) = (640u32, 400u32);
+    let mut buf = vec![255u8; (cw * ch * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (cw, ch)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let xmin = f64::from(scales[0]) / 2.0;
+        let xmax = f64::from(*scales.last().expect("scales")) * 2.0;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("Acne pixels against scene scale", ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(55)
+            .build_cartesian_2d((xmin..xmax).log_scale(), -0.02f64..1.02)?;
+        chart
+            .configure_mesh()
+            .x_desc("scene scale (every length multiplied)")
+            .y_desc("fraction of pixels wrong")
+            .x_label_formatter(&|x| format!("{x:.0e}"))
+            .label_style(("sans-serif", 13))
+            .draw()?;
+        for (name, col, pts) in series {
+            chart
+                .draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))?
+                .label(name)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x - 8, y), (x + 8, y)], col.stroke_width(2))
+                });
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, col.filled())))?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()?;
+        root.present()?;
+    }
+    image::save_buffer(path, &buf, cw, ch, image::ExtendedColorType::Rgb8)?;
+    Ok(())
+}
+
+fn main() {
+    let a = match parse() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("tradeoff: {e}");
+            std::process::exit(2);
+        }
+    };
+    if let Err(e) = run(&a) {
+        eprintln!("tradeoff: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run(a: &Args) -> DrawResult {
+    plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular())
+        .map_err(|_| "registering the font failed")?;
+    std::fs::create_dir_all(&a.out)?;
+    let start = Instant::now();
+    let size = (a.w, a.h);
+    let spp = a.samples;
+    let scenes: Vec<(&'static str, ListScene, Camera)> = {
+        let (d, dc) = shapes::default_scene(1.0);
+        let (g, gc) = shapes::glass_scene(1.0);
+        let (f, fc) = diffuse_scene();
+        vec![("default", d, dc), ("glass", g, gc), ("diffuse", f, fc)]
+    };
+    let configs = chart_configs(a.quick);
+    let models = model_configs();
+    let ref_runs = 3.min(a.runs);
+    let total = scenes.len() * (configs.len() + 1) + models.len();
+    let mut done = 0;
+    let mut rows = Vec::new();
+    let mut model_rows = Vec::new();
+    let mut refs = Vec::new();
+    let mut ref_rows = Vec::new();
+    eprintln!(
+        "tradeoff: {}x{} at {} spp, {} runs per configuration, {} renders to time",
+        a.w,
+        a.h,
+        shapes::grid_side(spp).pow(2),
+        a.runs,
+        total
+    );
+    for (name, scene, cam) in &scenes {
+        let r = Reference::new(scene, cam);
+        let (reference, rt, rmin, rmax) = timed(ref_runs, || render_reference(&r, size, spp));
+        done += 1;
+        eprintln!(
+            "[{done}/{total}] {:6.1}s  {name}: f64 reference {:.3}s ({} rays, {} nodes)",
+            start.elapsed().as_secs_f64(),
+            rt,
+            reference.counters.rays(),
+            reference.counters.nodes
+        );
+        refs.push((*name, rt));
+        ref_rows.push((*name, rt, rmin, rmax, reference.counters));
+        let mut default_img = None;
+        for c in &configs {
+            let s = prepare(scene, c);
+            let (img, t, tmin, tmax) = timed(a.runs, || render_f32(c, &s, cam, size, spp));
+            let (mae, p999) = errors(&img, &reference);
+            done += 1;
+            eprintln!(
+                "[{done}/{total}] {:6.1}s  {name}: {:<22} {:.4}s  MAE {}  p99.9 {}  nodes {}",
+                start.elapsed().as_secs_f64(),
+                c.name,
+                t,
+                fmt_e(mae),
+                fmt_e(p999),
+                img.counters.nodes
+            );
+            rows.push(Row {
+                scene: name,
+                cfg: c.clone(),
+                time: t,
+                tmin,
+                tmax,
+                mae,
+                p999,
+                rays: img.counters.rays(),
+                nodes: img.counters.nodes,
+                pareto: false,
+            });
+            if c.group == "default" {
+                default_img = Some(img);
+            }
+        }
+        if *name == "default" {
+            let base = default_img.expect("the default configuration runs");
+            for c in &models {
+                let s = prepare(scene, c);
+                let (img, t, tmin, tmax) = timed(a.runs, || render_f32(c, &s, cam, size, spp));
+                let (mae, p999) = errors(&img, &base);
+                done += 1;
+                eprintln!(
+                    "[{done}/{total}] {:6.1}s  {name}: model {:<22} {:.4}s  change MAE {}  p99.9 {}",
+                    start.elapsed().as_secs_f64(),
+                    c.name,
+                    t,
+                    fmt_e(mae),
+                    fmt_e(p999)
+                );
+                model_rows.push(Row {
+                    scene: name,
+                    cfg: c.clone(),
+                    time: t,
+                    tmin,
+                    tmax,
+                    mae,
+                    p999,
+                    rays: img.counters.rays(),
+                    nodes: img.counters.nodes,
+                    pareto: false,
+                });
+            }
+        }
+    }
+    for (name, _, _) in &scenes {
+        let idx: Vec<usize> = (0..rows.len())
+            .filter(|&i| rows[i].scene == *name)
+            .collect();
+        let mut sub: Vec<Row> = idx.iter().rev().map(|&i| rows.remove(i)).collect();
+        sub.reverse();
+        mark_pareto(&mut sub);
+        rows.extend(sub);
+    }
+
+    // Threads: the default configuration on the default scene, 1 against 2 threads.
+    let (dscene, dcam) = (&scenes[0].1, &scenes[0].2);
+    let tracer = Tracer::new(Settings::default())?;
+    let mut thread_times = Vec::new();
+    for n in [1usize, 2] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build()?;
+        let runs = a.runs.max(3);
+        let (_, t, tmin, tmax) = timed(runs, || {
+            pool.install(|| render_with(&tracer, dscene, dcam, size, spp, true))
+        });
+        eprintln!("threads: {n}: {t:.4}s ({tmin:.4}..{tmax:.4})");
+        thread_times.push((n, t, tmin, tmax));
+    }
+
+    // CSV.
+    let mut csv = String::from(
+        "scene,config,group,time_s,time_min_s,time_max_s,mae,p999,rays,nodes,pareto\n",
+    );
+    for (name, rt, rmin, rmax, c) in &ref_rows {
+        let _ = writeln!(
+            csv,
+            "{name},f64 reference,reference,{rt:.6},{rmin:.6},{rmax:.6},0,0,{},{},",
+            c.rays(),
+            c.nodes
+        );
+    }
+    for r in rows.iter().chain(&model_rows) {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{:.6},{:.6},{:.6},{:.4e},{:.4e},{},{},{}",
+            r.scene,
+            r.cfg.name,
+            r.cfg.group,
+            r.time,
+            r.tmin,
+            r.tmax,
+            r.mae,
+            r.p999,
+            r.rays,
+            r.nodes,
+            if r.cfg.group == "model" {
+                String::new()
+            } else {
+                r.pareto.to_string()
+            }
+        );
+    }
+    std::fs::write(a.out.join("tradeoff.csv"), csv)?;
+
+    // Markdown.
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Speed against accuracy\n\nGenerated by `cargo run --release --example tradeoff{}` \
+         ({}x{}, {} sample(s) per pixel, median of {} single-threaded run(s) per configuration, \
+         {} thread(s) available). Error is against the f64 reference renderer \
+         (`hall::reference::render`: depth 16, ε = 0, exact Fresnel) at the same sample \
+         positions, in linear RGB. ★ marks the Pareto front (by time and MAE).\n",
+        if a.quick { " -- --quick" } else { "" },
+        a.w,
+        a.h,
+        shapes::grid_side(spp).pow(2),
+        a.runs,
+        rayon::current_num_threads()
+    );
+    let summary = summarize(&rows, &ref_rows, &thread_times);
+    md.push_str(&summary);
+    for (name, _, _) in &scenes {
+        let _ = writeln!(
+            md,
+            "\n## {name} scene\n\n| configuration | time (s) | spread (s) | vs default | MAE | p99.9 | rays | nodes | front |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+        );
+        let def = rows
+            .iter()
+            .find(|r| r.scene == *name && r.cfg.group == "default")
+            .map_or(1.0, |r| r.time);
+        if let Some((_, rt, rmin, rmax, c)) = ref_rows.iter().find(|r| r.0 == *name) {
+            let _ = writeln!(
+                md,
+                "| f64 reference | {rt:.4} | {rmin:.4}..{rmax:.4} | {:.2}× | 0 | 0 | {} | {} | |",
+                rt / def,
+                c.rays(),
+                c.nodes
+            );
+        }
+        for r in rows.iter().filter(|r| r.scene == *name) {
+            let _ = writeln!(
+                md,
+                "| {} | {:.4} | {:.4}..{:.4} | {:.2}× | {} | {} | {} | {} | {} |",
+                r.cfg.name,
+                r.time,
+                r.tmin,
+                r.tmax,
+                r.time / def,
+                fmt_e(r.mae),
+                fmt_e(r.p999),
+                r.rays,
+                r.nodes,
+                if r.pareto { "★" } else { "" }
+            );
+        }
+    }
+    let def = rows
+        .iter()
+        .find(|r| r.scene == "default" && r.cfg.group == "default")
+        .map_or(1.0, |r| r.time);
+    md.push_str(
+        "\n## Model choices (default scene)\n\nThese change the model rather than approximate \
+         it, so they are not on the chart: how much the image changes against the default f32 \
+         render, and what it costs.\n\n| choice | time (s) | vs default | change MAE | change p99.9 | rays | nodes |\n| --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    for r in &model_rows {
+        let _ = writeln!(
+            md,
+            "| {} | {:.4} | {:.2}× | {} | {} | {} | {} |",
+            r.cfg.name,
+            r.time,
+            r.time / def,
+            fmt_e(r.mae),
+            fmt_e(r.p999),
+            r.rays,
+            r.nodes
+        );
+    }
+    eprintln!("acne chart ...");
+    acne(a, &a.out.join("acne.png"), &mut md)?;
+    std::fs::write(a.out.join("tradeoff.md"), &md)?;
+    let names: Vec<&'static str> = scenes.iter().map(|s| s.0).collect();
+    draw_chart(&a.out.join("tradeoff.png"), &rows, &refs, &names)?;
+    eprintln!("{summary}");
+    eprintln!(
+        "wrote {0}/tradeoff.png, {0}/tradeoff.csv, {0}/tradeoff.md, {0}/acne.png in {1:.1}s",
+        a.out.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// The figures of the issue, from this run.
+fn summarize(
+    rows: &[Row],
+    refs: &[(&'static str, f64, f64, f64, Counters)],
+    threads: &[(usize, f64, f64, f64)],
+) -> String {
+    let mut s = String::from("## Figures\n\n");
+    let find =
+        |scene: &str, name: &str| rows.iter().find(|r| r.scene == scene && r.cfg.name == name);
+    if let (Some(d), Some(r)) = (
+        find("default", "default"),
+        refs.iter().find(|r| r.0 == "default"),
+    ) {
+        let _ = writeln!(
+            s,
+            "- Default f32 configuration on the default scene: MAE {} (target ≤ 1e-4: {}), \
+             p99.9 {}; {:.4}s against the f64 reference's {:.4}s ({:.1}× faster).",
+            fmt_e(d.mae),
+            if d.mae <= 1e-4 { "met" } else { "missed" },
+            fmt_e(d.p999),
+            d.time,
+            r.1,
+            r.1 / d.time
+        );
+    }
+    if let Some(d12) = find("glass", "depth=12,eps=0") {
+        let eps: Vec<&Row> = rows
+            .iter()
+            .filter(|r| r.scene == "glass" && r.cfg.group == "epsilon")
+            .collect();
+        let _ = writeln!(
+            s,
+            "- Glass scene, fixed depth 12 (ε = 0): MAE {}, {} nodes.",
+            fmt_e(d12.mae),
+            d12.nodes
+        );
+        // The largest ε whose error is no worse than 1.1× the fixed depth-12 error.
+        let best = eps
+            .iter()
+            .filter(|r| r.mae <= d12.mae * 1.1)
+            .min_by_key(|r| r.nodes);
+        match best {
+            Some(b) => {
+                let _ = writeln!(
+                    s,
+                    "  ε termination matching it: {} with MAE {} and {} nodes, {:.2}× fewer \
+                     (target ≥ 2×: {}).",
+                    b.cfg.name,
+                    fmt_e(b.mae),
+                    b.nodes,
+                    d12.nodes as f64 / b.nodes as f64,
+                    if d12.nodes as f64 >= 2.0 * b.nodes as f64 {
+                        "met"
+                    } else {
+                        "missed"
+                    }
+                );
+            }
+            None => {
+                let _ = writeln!(s, "  no ε configuration matched its error.");
+            }
+        }
+        for r in eps {
+            let _ = writeln!(
+                s,
+                "  - {}: MAE {}, {} nodes ({:.2}× fewer than depth 12)",
+                r.cfg.name,
+                fmt_e(r.mae),
+                r.nodes,
+                d12.nodes as f64 / r.nodes as f64
+            );
+        }
+    }
+    if let [one, two] = threads {
+        let _ = writeln!(
+            s,
+            "- Default render, 2 threads against 1: {:.2}× (1 thread {:.4}s [{:.4}..{:.4}], \
+             2 threads {:.4}s [{:.4}..{:.4}]; target ≥ 1.8×: {}).",
+            one.1 / two.1,
+            one.1,
+            one.2,
+            one.3,
+            two.1,
+            two.2,
+            two.3,
+            if one.1 / two.1 >= 1.8 {
+                "met"
+            } else {
+                "missed"
+            }
+        );
+    }
+    for scene in ["default", "glass", "diffuse"] {
+        let presets: Vec<&Row> = rows
+            .iter()
+            .filter(|r| r.scene == scene && r.cfg.group == "preset")
+            .collect();
+        let exact = presets.iter().find(|r| r.cfg.name == "preset:exact");
+        let fastest = presets
+            .iter()
+            .filter(|r| r.p999 < 1.0 / 255.0)
+            .min_by(|a, b| a.time.total_cmp(&b.time));
+        if let (Some(e), Some(f)) = (exact, fastest) {
+            let _ = writeln!(
+                s,
+                "- {scene} scene: the fastest preset with p99.9 < 1/255 is {} (p99.9 {}, {:.4}s), \
+                 {:.2}× faster than preset:exact ({:.4}s).",
+                f.cfg.name,
+                fmt_e(f.p999),
+                f.time,
+                e.time / f.time,
+                e.time
+            );
+        } else {
+            let _ = writeln!(s, "- {scene} scene: no preset has p99.9 < 1/255.");
+        }
+    }
+    s
+}
