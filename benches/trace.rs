@@ -1,1 +1,114 @@
-fn main() {}
+//! Whole ray trees: per pixel on the default and the glass-heavy scene (f32 configurations
+//! and the f64 reference), and the default render on 1 and 2 threads.
+//!
+//! `cargo bench --bench trace`; `cargo test --benches` runs each once as a smoke test.
+//! Per-pixel benches trace a fixed 16 × 12 grid of pixels spread over a 320 × 240 image and
+//! report the time of the whole set (192 pixels) with a per-pixel throughput.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use hall::reference::render::Reference;
+use hall::shapes::{self, Camera, ListScene};
+use hall::{Counters, HallShader, PowerMethod, Settings, Tracer};
+use rayon::prelude::*;
+use std::hint::black_box;
+use std::time::Duration;
+
+const W: u32 = 320;
+const H: u32 = 240;
+
+fn config() -> Criterion {
+    Criterion::default()
+        .sample_size(15)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3))
+}
+
+fn pixels() -> Vec<(u32, u32)> {
+    (0..12)
+        .flat_map(|j| (0..16).map(move |i| (i * W / 16 + 7, j * H / 12 + 5)))
+        .collect()
+}
+
+fn trace_set(t: &Tracer, s: &ListScene, c: &Camera, px: &[(u32, u32)]) -> u64 {
+    px.iter()
+        .map(|&p| shapes::render_pixel(t, s, c, p, (W, H), 1).counters.nodes)
+        .sum()
+}
+
+fn per_pixel(c: &mut Criterion) {
+    let px = pixels();
+    let mut g = c.benchmark_group("tree_per_pixel");
+    g.throughput(Throughput::Elements(px.len() as u64));
+    for (scene_name, (scene, cam)) in [
+        ("default", shapes::default_scene(1.0)),
+        ("glass", shapes::glass_scene(1.0)),
+    ] {
+        for (name, power, depth, eps) in [
+            ("default", PowerMethod::Powf, 12, 1.0 / 1024.0),
+            ("integer_power", PowerMethod::Integer, 12, 1.0 / 1024.0),
+            ("depth12_eps0", PowerMethod::Powf, 12, 0.0),
+        ] {
+            let settings = Settings {
+                max_depth: depth,
+                epsilon: eps,
+                ..Settings::default()
+            };
+            let t = Tracer::with_shader(settings, HallShader::with_power(power)).unwrap();
+            g.bench_function(format!("{scene_name}/{name}"), |b| {
+                b.iter(|| trace_set(&t, black_box(&scene), &cam, &px))
+            });
+        }
+        let mut r = Reference::new(&scene, &cam);
+        // Depth 12 keeps the exponential glass tree benchable; the tradeoff uses 16.
+        r.max_depth = 12;
+        g.bench_function(format!("{scene_name}/f64_reference_depth12"), |b| {
+            b.iter(|| {
+                let mut cn = Counters::default();
+                for &p in &px {
+                    black_box(r.render_pixel(p, (W, H), 1, &mut cn));
+                }
+                cn.nodes
+            })
+        });
+    }
+    g.finish();
+}
+
+fn threads(c: &mut Criterion) {
+    let (scene, cam) = shapes::default_scene(1.0);
+    let t = Tracer::new(Settings::default()).unwrap();
+    let mut g = c.benchmark_group("default_render_320x240");
+    g.sample_size(10);
+    for n in [1usize, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap();
+        g.bench_function(format!("{n}_threads"), |b| {
+            b.iter(|| {
+                pool.install(|| {
+                    (0..H)
+                        .into_par_iter()
+                        .map(|y| {
+                            (0..W)
+                                .map(|x| {
+                                    shapes::render_pixel(&t, &scene, &cam, (x, y), (W, H), 1)
+                                        .color
+                                        .r
+                                })
+                                .sum::<f32>()
+                        })
+                        .sum::<f32>()
+                })
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = per_pixel, threads
+}
+criterion_main!(benches);

@@ -188,22 +188,25 @@ pub fn specular_power(x: f32, n: f32) -> f32 {
 /// lobe of [`specular_power`]), 1 at x = 1 and 0 at x = 0 for n > 0, and never NaN or a value
 /// outside \[0, 1\]. Errors below are the largest absolute difference from the f64 oracle's
 /// exp(n ln x) over x in \[0, 1\] (10⁵ points) for n in {1, 2, 5, 10, 50, 80, 300, 1000} and
-/// non-integral 12.5, measured by `tests/power_methods.rs`.
+/// non-integral 12.5, measured by `tests/power_methods.rs`; their costs are in
+/// `benches/helpers.rs` (`specular_power/*`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum PowerMethod {
-    /// `f32::powf`: [`specular_power`]. Measured error ≤ 2.4e-7 (one or two f32 ulps of 1).
+    /// `f32::powf`: [`specular_power`]. Measured error ≤ 3.0e-8 at every n (a quarter of an
+    /// f32 ulp of 1).
     #[default]
     Powf,
     /// Exponentiation by squaring when n is an integer no larger than [`INTEGER_POWER_MAX`]
     /// (at most 2·log2(n) multiplies), `powf` otherwise: [`specular_power_integer`].
-    /// Measured error ≤ 4e-7 for integral n (rounding of up to ~20 products), identical to
-    /// `powf` for the others.
+    /// Each squaring doubles the relative rounding error of the base, so the error grows like
+    /// n · 1.5e-8: measured 1.1e-7 at n = 5, 1.6e-6 at 80, 4.8e-6 at 300, 1.5e-5 at 1000
+    /// (far below 1/255); identical to `powf` for non-integral n.
     Integer,
     /// Schlick's (1994) rational approximation t / (n − n·t + t):
     /// [`specular_power_schlick`]. One division and no transcendental, but a different curve:
     /// it matches x^n at 0 and 1 and has heavier tails (the lobe is wider at half height).
-    /// Measured error: 0 at n = 1, about 0.1 at n = 2 and 0.17 to 0.18 for n ≥ 5 (the
-    /// largest difference sits at x where x^n ≈ 0.2..0.3).
+    /// Measured error: 0 at n = 1, 0.090 at n = 2, 0.155 at 5, 0.179 at 10, 0.20 from n = 50
+    /// on (the largest difference sits on the flank of the lobe).
     Schlick,
 }
 

@@ -1,0 +1,114 @@
+//! The specular-power methods against the f64 oracle's exp(n ln x): the error figures quoted in
+//! the docs of `hall::PowerMethod`, their shared edge cases, and the shader choice in the tree.
+
+use hall::reference;
+use hall::shading::{
+    PowerMethod, specular_power, specular_power_integer, specular_power_schlick,
+    specular_power_with,
+};
+use hall::shapes;
+use hall::{HallShader, Settings, Tracer};
+
+const EXPONENTS: [f32; 9] = [1.0, 2.0, 5.0, 10.0, 12.5, 50.0, 80.0, 300.0, 1000.0];
+
+/// The largest |method − oracle| over 10⁵ + 1 points of [0, 1] for exponent `n`.
+fn max_error(f: fn(f32, f32) -> f32, n: f32) -> f64 {
+    (0..=100_000)
+        .map(|i| {
+            let x = i as f32 / 100_000.0;
+            let exact = reference::specular_power(f64::from(x), f64::from(n));
+            (f64::from(f(x, n)) - exact).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn powf_and_integer_are_within_a_few_ulps_of_the_oracle() {
+    for n in EXPONENTS {
+        let p = max_error(specular_power, n);
+        let i = max_error(specular_power_integer, n);
+        // powf: correctly rounded or nearly (half an ulp of 1 is 6e-8; measured 3.0e-8).
+        assert!(p <= 6e-8, "powf n = {n}: {p:e}");
+        // Squaring doubles the relative error of the base each time: about n · 1.5e-8
+        // (measured 2.3e-7 at n = 10, 1.6e-6 at 80, 4.8e-6 at 300, 1.5e-5 at 1000).
+        assert!(i <= (2.5e-8 * f64::from(n)).max(6e-8), "integer n = {n}: {i:e}");
+        if n.fract() != 0.0 {
+            // Non-integral exponents fall back to powf exactly.
+            assert_eq!(i, p, "n = {n}");
+        }
+    }
+}
+
+#[test]
+fn schlick_power_error_is_as_documented() {
+    // Exact at n = 1; a different curve otherwise, with its largest error where x^n ≈ 0.2..0.3.
+    assert!(max_error(specular_power_schlick, 1.0) < 1e-7);
+    let e2 = max_error(specular_power_schlick, 2.0);
+    assert!((0.085..0.095).contains(&e2), "n = 2: {e2}");
+    // Measured 0.155 at n = 5, 0.179 at 10, 0.199 at 50, 0.203 at 300 and 1000.
+    for n in [5.0, 10.0, 12.5, 50.0, 80.0, 300.0, 1000.0] {
+        let e = max_error(specular_power_schlick, n);
+        assert!((0.15..0.21).contains(&e), "n = {n}: {e}");
+    }
+}
+
+#[test]
+fn every_method_keeps_the_edge_cases() {
+    for m in [PowerMethod::Powf, PowerMethod::Integer, PowerMethod::Schlick] {
+        let p = |x: f32, n: f32| specular_power_with(x, n, m);
+        // n = 0 is a flat lobe, even at x = 0 (Schlick's 0/0 never happens).
+        assert_eq!(p(0.0, 0.0), 1.0, "{m:?}");
+        assert_eq!(p(0.3, 0.0), 1.0, "{m:?}");
+        assert_eq!(p(0.3, -2.0), 1.0, "{m:?}");
+        assert_eq!(p(0.3, f32::NAN), 1.0, "{m:?}");
+        // Ends of the interval and clamping.
+        assert_eq!(p(0.0, 80.0), 0.0, "{m:?}");
+        assert_eq!(p(1.0, 80.0), 1.0, "{m:?}");
+        assert_eq!(p(1.0 + 1e-6, 1e6), 1.0, "{m:?}");
+        assert_eq!(p(-0.5, 3.0), 0.0, "{m:?}");
+        assert_eq!(p(f32::NAN, 3.0), 0.0, "{m:?}");
+        // Infinite exponent: 1 at the peak only.
+        assert_eq!(p(1.0, f32::INFINITY), 1.0, "{m:?}");
+        assert_eq!(p(0.999_999, f32::INFINITY), 0.0, "{m:?}");
+        // Huge exponents stay in [0, 1] and never NaN.
+        for x in [0.5f32, 0.999, 0.999_999_9] {
+            let y = p(x, 1e6);
+            assert!((0.0..=1.0).contains(&y), "{m:?} {x}: {y}");
+        }
+    }
+}
+
+#[test]
+fn the_power_method_is_the_shaders_choice_and_changes_only_highlights() {
+    let (scene, cam) = shapes::default_scene(1.0);
+    let (w, h) = (48, 36);
+    let render = |p: PowerMethod| {
+        let t = Tracer::with_shader(Settings::default(), HallShader::with_power(p)).unwrap();
+        (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|px| shapes::render_pixel(&t, &scene, &cam, px, (w, h), 1).color)
+            .collect::<Vec<_>>()
+    };
+    let powf = render(PowerMethod::Powf);
+    let default = {
+        let t = Tracer::new(Settings::default()).unwrap();
+        assert_eq!(*t.shader(), HallShader::default());
+        assert_eq!(t.shader().power, PowerMethod::Powf);
+        (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|px| shapes::render_pixel(&t, &scene, &cam, px, (w, h), 1).color)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(powf, default);
+    let diff = |a: &[hall::Rgb], b: &[hall::Rgb]| {
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| (p.r - q.r).abs().max((p.g - q.g).abs()).max((p.b - q.b).abs()))
+            .fold(0.0f32, f32::max)
+    };
+    let integer = render(PowerMethod::Integer);
+    assert!(diff(&powf, &integer) < 1e-5);
+    let schlick = render(PowerMethod::Schlick);
+    // Schlick's heavier tails widen the highlights visibly.
+    assert!(diff(&powf, &schlick) > 1e-2);
+}
