@@ -31,7 +31,10 @@ fn powf_and_integer_are_within_a_few_ulps_of_the_oracle() {
         assert!(p <= 6e-8, "powf n = {n}: {p:e}");
         // Squaring doubles the relative error of the base each time: about n · 1.5e-8
         // (measured 2.3e-7 at n = 10, 1.6e-6 at 80, 4.8e-6 at 300, 1.5e-5 at 1000).
-        assert!(i <= (2.5e-8 * f64::from(n)).max(6e-8), "integer n = {n}: {i:e}");
+        assert!(
+            i <= (2.5e-8 * f64::from(n)).max(6e-8),
+            "integer n = {n}: {i:e}"
+        );
         if n.fract() != 0.0 {
             // Non-integral exponents fall back to powf exactly.
             assert_eq!(i, p, "n = {n}");
@@ -54,7 +57,11 @@ fn schlick_power_error_is_as_documented() {
 
 #[test]
 fn every_method_keeps_the_edge_cases() {
-    for m in [PowerMethod::Powf, PowerMethod::Integer, PowerMethod::Schlick] {
+    for m in [
+        PowerMethod::Powf,
+        PowerMethod::Integer,
+        PowerMethod::Schlick,
+    ] {
         let p = |x: f32, n: f32| specular_power_with(x, n, m);
         // n = 0 is a flat lobe, even at x = 0 (Schlick's 0/0 never happens).
         assert_eq!(p(0.0, 0.0), 1.0, "{m:?}");
@@ -103,7 +110,12 @@ fn the_power_method_is_the_shaders_choice_and_changes_only_highlights() {
     let diff = |a: &[hall::Rgb], b: &[hall::Rgb]| {
         a.iter()
             .zip(b)
-            .map(|(p, q)| (p.r - q.r).abs().max((p.g - q.g).abs()).max((p.b - q.b).abs()))
+            .map(|(p, q)| {
+                (p.r - q.r)
+                    .abs()
+                    .max((p.g - q.g).abs())
+                    .max((p.b - q.b).abs())
+            })
             .fold(0.0f32, f32::max)
     };
     let integer = render(PowerMethod::Integer);

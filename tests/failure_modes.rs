@@ -1,0 +1,336 @@
+//! Where the naive formula fails and what hall does instead: one test per row of
+//! docs/stability.md. Each test measures the naive formula (written out here, as a textbook
+//! would) and asserts both that it fails and that hall does not.
+
+use hall::attenuation::Attenuation;
+use hall::fresnel::{fresnel_dielectric, fresnel_schlick};
+use hall::shading::{self, ShadingGeometry, specular_power_with};
+use hall::shapes::{self, ListScene, Plane, Shape, Sky, Surface};
+use hall::trace::MAX_DEPTH_CAP;
+use hall::{
+    Fresnel, Hit, Light, LightSample, Material, Offset, PowerMethod, Ray, Rgb, Scene, Settings,
+    TraceError, Tracer, Vec3, half_vector, refract, transmission_half_vector,
+};
+
+/// Naive Snell transmission: T = (η c − sqrt(1 − η²(1 − c²))) N − η V, no TIR test.
+fn naive_refract(v: Vec3, n: Vec3, eta: f32) -> Vec3 {
+    let c = n.dot(v);
+    (eta * c - (1.0 - eta * eta * (1.0 - c * c)).sqrt()) * n - eta * v
+}
+
+/// At the cosine `c` (viewer side), a direction in the xz plane.
+fn at_cos(c: f32) -> Vec3 {
+    Vec3::new((1.0 - c * c).max(0.0).sqrt(), 0.0, c)
+}
+
+#[test]
+fn grazing_incidence() {
+    // Viewer inside glass near grazing: naive Snell takes the square root of a negative number.
+    let mut naive_nan = 0;
+    let mut hall_bad = 0;
+    let mut naive_f_above_one = 0;
+    for i in 0..1000 {
+        let c = i as f32 * 1e-4; // cosines 0 .. 0.1
+        let v = at_cos(c);
+        if !naive_refract(v, Vec3::Z, 1.52).is_finite() {
+            naive_nan += 1;
+        }
+        if refract(v, Vec3::Z, 1.52, 1.0).is_some_and(|t| !t.is_finite()) {
+            hall_bad += 1;
+        }
+        // A shading normal rounding the cosine slightly negative: naive Schlick (1 − c)^5 > 1.
+        let cn = -c;
+        let f = 0.04 + 0.96 * (1.0 - cn).powi(5);
+        if f > 1.0 {
+            naive_f_above_one += 1;
+        }
+        let fh = fresnel_schlick(cn, 0.04);
+        assert!((0.0..=1.0).contains(&fh));
+        assert!((0.0..=1.0).contains(&fresnel_dielectric(cn, 1.0, 1.52)));
+    }
+    assert_eq!(
+        naive_nan, 1000,
+        "every grazing cosine from the dense side is TIR"
+    );
+    assert!(naive_f_above_one >= 999, "{naive_f_above_one}");
+    assert_eq!(hall_bad, 0);
+}
+
+#[test]
+fn tir_boundary() {
+    // Around the critical cosine, ulp by ulp: a naive code decides TIR twice, by two formulas
+    // (Fresnel via sin θt = η sin θi ≥ 1, Snell via 1 − η²(1 − c²) < 0). Where they disagree a
+    // dielectric's two ray weights do not sum to 1 (energy is lost or created).
+    let eta = 1.52f32;
+    let crit = (1.0 - 1.0 / (eta * eta)).sqrt();
+    let mut c = crit;
+    for _ in 0..200 {
+        c = c.next_down();
+    }
+    let mut naive_disagree = 0;
+    let mut hall_broken = 0;
+    let m = Material::glass();
+    for _ in 0..400 {
+        let sin_i = (1.0 - c * c).sqrt();
+        let fresnel_tir = eta * sin_i >= 1.0;
+        let snell_tir = 1.0 - eta * eta * (1.0 - c * c) < 0.0;
+        if fresnel_tir != snell_tir {
+            naive_disagree += 1;
+        }
+        let g = ShadingGeometry {
+            n: Vec3::Z,
+            v: at_cos(c),
+            eta_v: eta,
+            eta_t: 1.0,
+        };
+        let sum = shading::reflection_weight(&m, &g).r + shading::transmission_weight(&m, &g).r;
+        if (sum - 1.0).abs() > 1e-6 {
+            hall_broken += 1;
+        }
+        c = c.next_up();
+    }
+    eprintln!("TIR boundary: naive predicates disagree at {naive_disagree} of 400 cosines");
+    assert!(
+        naive_disagree > 0,
+        "the two naive predicates agreed everywhere"
+    );
+    assert_eq!(hall_broken, 0);
+}
+
+#[test]
+fn back_faces() {
+    // A ray hitting a sphere from inside sees the outward normal facing away (N·V < 0).
+    // Naive: shade with N as given; (N·H)^n of a negative cosine with a non-integral exponent
+    // is NaN, and N·L of a light in front comes out negative.
+    let n_out = Vec3::Z;
+    let v = at_cos(-0.6); // viewer behind the surface
+    let l = Vec3::new(-0.8, 0.0, -0.6);
+    let h = (v + l).normalize();
+    let naive = n_out.dot(h).powf(12.5);
+    assert!(naive.is_nan());
+    let g = ShadingGeometry::facing(v, n_out, 1.0, 1.52);
+    assert!(g.n.dot(v) > 0.0);
+    assert_eq!((g.eta_v, g.eta_t), (1.52, 1.0));
+    let m = Material {
+        n: 12.5,
+        ..Material::plastic(Rgb::WHITE)
+    };
+    let s = LightSample {
+        l,
+        distance: 1.0,
+        intensity: Rgb::WHITE,
+    };
+    let t = shading::light_terms(&m, &g, &s);
+    assert!(t.specular_reflection.is_finite() && t.diffuse.is_finite());
+    assert!(t.specular_reflection.r > 0.0);
+}
+
+#[test]
+fn beta_near_and_at_one() {
+    // Naive H' = (V + βL)/(β − 1): at β = 1 a 0/0 (L = −V) or ∞ direction, near 1 the
+    // direction is decided by rounding.
+    let v = at_cos(0.8);
+    let naive = |beta: f32, l: Vec3| ((v + beta * l) / (beta - 1.0)).normalize();
+    assert!(!naive(1.0, -v).is_finite());
+    assert!(!naive(1.0, at_cos(-0.7)).is_finite());
+    // hall: index-matched within 1e-4 has no H' and no glossy transmitted highlight.
+    for beta in [1.0f32, 1.0 + 1e-6, 1.0 + 5e-5, 1.0 - 5e-5] {
+        assert_eq!(transmission_half_vector(v, -v, 1.0, beta), None);
+        assert_eq!(transmission_half_vector(v, at_cos(-0.7), 1.0, beta), None);
+    }
+    // And β = 1 passes the ray straight through with zero Fresnel.
+    assert_eq!(refract(v, Vec3::Z, 1.33, 1.33), Some(-v));
+    assert_eq!(fresnel_dielectric(0.3, 1.33, 1.33), 0.0);
+    // Outside the tolerance the peak is where it belongs.
+    let t = refract(v, Vec3::Z, 1.0, 1.001).unwrap();
+    let h = transmission_half_vector(v, t, 1.0, 1.001).unwrap();
+    assert!((h + Vec3::Z).length() < 2e-3);
+}
+
+#[test]
+fn light_opposite_the_viewer() {
+    // L = −V: the naive half vector normalize(L + V) is 0/0.
+    let v = at_cos(0.5);
+    let naive = (v + -v) / (v + -v).length();
+    assert!(naive.is_nan());
+    assert_eq!(half_vector(v, -v), Vec3::ZERO);
+    let g = ShadingGeometry {
+        n: Vec3::Z,
+        v,
+        eta_v: 1.0,
+        eta_t: 1.52,
+    };
+    let s = LightSample {
+        l: -v,
+        distance: 1.0,
+        intensity: Rgb::WHITE,
+    };
+    for m in [Material::plastic(Rgb::WHITE), Material::glass()] {
+        let t = shading::light_terms(&m, &g, &s);
+        assert!(t.specular_reflection.is_finite() && t.specular_transmission.is_finite());
+    }
+}
+
+#[test]
+fn exponents_zero_and_huge() {
+    // Schlick's rational t/(n − n t + t) at n = 0, t = 0 is 0/0; a cosine rounded above 1
+    // raised to 1e6 grows (1 + 1.2e-7)^1e6 ≈ 1.13; a negative cosine to a non-integral power is
+    // NaN.
+    let (t, n) = (0.0f32, 0.0f32);
+    assert!((t / (n - n * t + t)).is_nan());
+    let above = 1.0f32.next_up();
+    assert!(above.powf(1e6) > 1.1);
+    assert!((-0.2f32).powf(0.5).is_nan());
+    for m in [
+        PowerMethod::Powf,
+        PowerMethod::Integer,
+        PowerMethod::Schlick,
+    ] {
+        assert_eq!(specular_power_with(0.0, 0.0, m), 1.0);
+        assert_eq!(specular_power_with(above, 1e6, m), 1.0);
+        assert_eq!(specular_power_with(-0.2, 0.5, m), 0.0);
+        assert_eq!(
+            specular_power_with(0.9999, 1e6, m).max(0.0),
+            specular_power_with(0.9999, 1e6, m)
+        );
+    }
+}
+
+#[test]
+fn attenuation_at_zero_to_the_zero_and_infinite_distance() {
+    // Naive T^D = exp(D ln T): T = 0, D = 0 is exp(0 · −∞) = NaN; T = 1, D = ∞ is exp(∞ · 0).
+    let naive = |t: f32, d: f32| (d * t.ln()).exp();
+    assert!(naive(0.0, 0.0).is_nan());
+    assert!(naive(1.0, f32::INFINITY).is_nan());
+    let a = Attenuation::Exponential(Rgb::new(0.0, 1.0, 0.5));
+    assert_eq!(a.eval(0.0), Rgb::WHITE);
+    assert_eq!(a.eval(f32::INFINITY), Rgb::new(0.0, 1.0, 0.0));
+    let g = Attenuation::Glassner(Rgb::new(0.0, 1.0, 2.0));
+    assert_eq!(g.eval(f32::INFINITY), Rgb::new(1.0, 0.0, 0.0));
+}
+
+fn acne_fraction(scale: f32, offset: Offset) -> f64 {
+    let (w, h) = (64, 48);
+    let render = |s: f32, o: Offset| {
+        let (mut scene, cam) = shapes::default_scene(s);
+        scene.map_materials(|m| {
+            m.tt = Attenuation::None;
+            m.tr = Attenuation::None;
+        });
+        let t = Tracer::new(Settings {
+            offset: o,
+            ..Settings::default()
+        })
+        .unwrap();
+        (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|p| {
+                shapes::render_pixel(&t, &scene, &cam, p, (w, h), 1)
+                    .color
+                    .to_srgb8()
+            })
+            .collect::<Vec<_>>()
+    };
+    let base = render(1.0, Offset::Robust);
+    let img = render(scale, offset);
+    img.iter()
+        .zip(&base)
+        .filter(|(p, q)| p.iter().zip(q.iter()).any(|(a, b)| a.abs_diff(*b) > 8))
+        .count() as f64
+        / base.len() as f64
+}
+
+#[test]
+fn self_intersection_at_large_coordinates() {
+    // A fixed epsilon of 1e-4 vanishes in f32 rounding at 1e5 (an ulp there is 0.008).
+    let fixed = acne_fraction(1e5, Offset::Fixed(1e-4));
+    let robust = acne_fraction(1e5, Offset::Robust);
+    eprintln!("acne at scale 1e5: fixed 1e-4 {fixed:.4}, robust {robust:.4}");
+    assert!(fixed > 0.05, "fixed epsilon acne fraction {fixed}");
+    assert_eq!(robust, 0.0);
+}
+
+#[test]
+fn two_facing_mirrors() {
+    // Perfect mirrors facing each other: the weight never falls, so a naive recursion without
+    // a depth limit never returns. hall clamps any depth to MAX_DEPTH_CAP.
+    let perfect = Material {
+        fsr: Fresnel::Constant(Rgb::WHITE),
+        ..Material::mirror()
+    };
+    let plane = |z: f32, n: Vec3| {
+        Shape::Plane(Plane::infinite(
+            Vec3::new(0.0, 0.0, z),
+            n,
+            Surface::Uniform(perfect),
+        ))
+    };
+    let scene = ListScene {
+        shapes: vec![plane(-1.0, Vec3::Z), plane(1.0, -Vec3::Z)],
+        lights: vec![Light::point(Vec3::new(0.0, 0.5, 0.0), Rgb::WHITE)],
+        ambient: Rgb::splat(0.1),
+        sky: Sky::uniform(Rgb::splat(0.5)),
+    };
+    let t = Tracer::new(Settings {
+        max_depth: u32::MAX,
+        epsilon: 0.0,
+        ..Settings::default()
+    })
+    .unwrap();
+    let r = t
+        .trace(&scene, Vec3::ZERO, Vec3::new(0.2, 0.0, 1.0))
+        .unwrap();
+    assert_eq!(r.counters.deepest, MAX_DEPTH_CAP);
+    assert_eq!(r.counters.nodes, u64::from(MAX_DEPTH_CAP) + 1);
+    assert!(r.color.is_finite());
+}
+
+/// A scene whose one surface reports a NaN normal.
+struct NanScene;
+impl Scene for NanScene {
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        Some(Hit {
+            t: 1.0,
+            point: ray.at(1.0),
+            geometric_normal: Vec3::NAN,
+            shading_normal: Vec3::NAN,
+            material: Material::default(),
+            error: 0.0,
+        })
+    }
+    fn lights(&self) -> &[Light] {
+        &[]
+    }
+}
+
+#[test]
+fn nan_input() {
+    // Naive: a NaN direction or normal flows into the pixel.
+    let naive = Vec3::NAN.dot(Vec3::Z).max(0.0) * 0.5 + f32::NAN * 0.0;
+    assert!(naive.is_nan());
+    let (scene, _) = shapes::default_scene(1.0);
+    let t = Tracer::new(Settings::default()).unwrap();
+    assert_eq!(
+        t.trace(&scene, Vec3::ZERO, Vec3::new(f32::NAN, 0.0, 1.0)),
+        Err(TraceError::InvalidRay)
+    );
+    assert_eq!(
+        t.trace(&scene, Vec3::splat(f32::NAN), Vec3::Z),
+        Err(TraceError::InvalidRay)
+    );
+    assert_eq!(
+        t.trace(&NanScene, Vec3::ZERO, Vec3::Z),
+        Err(TraceError::InvalidHit)
+    );
+    assert_eq!(
+        Tracer::new(Settings {
+            epsilon: f32::NAN,
+            ..Settings::default()
+        })
+        .err(),
+        Some(TraceError::InvalidSettings)
+    );
+    // A pure helper given NaN may return NaN (documented); it never panics.
+    assert!(fresnel_dielectric(f32::NAN, 1.0, 1.5).is_nan());
+    assert_eq!(refract(Vec3::NAN, Vec3::Z, 1.0, 1.5), None);
+}
