@@ -470,6 +470,24 @@ fn group_color(g: &str) -> RGBColor {
         .map_or(RGBColor(90, 90, 90), |(_, c)| *c)
 }
 
+/// Returns the 1-2-5 ticks within \[lo, hi\] (a log axis over less than a decade otherwise
+/// gets a single label).
+fn key_points(lo: f64, hi: f64) -> Vec<f64> {
+    let mut v = Vec::new();
+    let mut decade = 10f64.powf(lo.log10().floor());
+    while decade <= hi {
+        for m in [1.0, 2.0, 5.0] {
+            let x = m * decade;
+            if x >= lo && x <= hi {
+                // Round to the decade's own digits so the labels print cleanly.
+                v.push(format!("{x:.6e}").parse().unwrap_or(x));
+            }
+        }
+        decade *= 10.0;
+    }
+    v
+}
+
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
 fn draw_chart(
@@ -506,13 +524,17 @@ fn draw_chart(
                 .margin(10)
                 .x_label_area_size(42)
                 .y_label_area_size(62)
-                .build_cartesian_2d((tmin..tmax).log_scale(), (floor..emax * 3.0).log_scale())?;
+                .build_cartesian_2d(
+                    (tmin..tmax)
+                        .log_scale()
+                        .with_key_points(key_points(tmin, tmax)),
+                    (floor..emax * 3.0).log_scale(),
+                )?;
             chart
                 .configure_mesh()
                 .x_desc("time per image, 1 thread (s)")
                 .y_desc("mean abs error, linear RGB")
-                .x_labels(6)
-                .x_label_formatter(&|x| format!("{x:.3}"))
+                .x_label_formatter(&|x| format!("{x}"))
                 .y_label_formatter(&|y| format!("{y:.0e}"))
                 .label_style(("sans-serif", 13))
                 .draw()?;
@@ -658,6 +680,7 @@ fn acne(a: &Args, path: &std::path::Path, md: &mut String) -> DrawResult {
     for (i, &s) in scales.iter().enumerate() {
         let _ = writeln!(md, "| {s:e} | {:.4} | {:.4} |", table[i][0], table[i][1]);
     }
+    let ymax = (table.iter().flatten().copied().fold(0.0, f64::max) * 1.25).max(0.05);
     let (cw, ch) = (640u32, 400u32);
     let mut buf = vec![255u8; (cw * ch * 3) as usize];
     {
@@ -670,7 +693,7 @@ fn acne(a: &Args, path: &std::path::Path, md: &mut String) -> DrawResult {
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(55)
-            .build_cartesian_2d((xmin..xmax).log_scale(), -0.02f64..1.02)?;
+            .build_cartesian_2d((xmin..xmax).log_scale(), -0.005f64..ymax)?;
         chart
             .configure_mesh()
             .x_desc("scene scale (every length multiplied)")

@@ -49,6 +49,8 @@ pub const REFERENCE_DEPTH: u32 = 16;
 const OUTSIDE_IOR: f64 = crate::ior::AIR as f64;
 
 /// A surface's material in f64: uniform, or a checkerboard of two.
+// Plain data read in place on the hot path: boxing the checker would only add an indirection.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Surface64 {
     /// The same material everywhere.
