@@ -53,6 +53,11 @@ pub const INDEX_MATCH_TOLERANCE: f32 = 1e-4;
 #[inline]
 #[must_use]
 pub fn normalize(v: Vec3) -> Option<Vec3> {
+    // Fast path: a squared length well inside the normal range normalizes exactly as usual.
+    let l2 = v.length_squared();
+    if (1e-30..=1e30).contains(&l2) {
+        return Some(v * (1.0 / l2.sqrt()));
+    }
     let m = v.abs().max_element();
     if !(m > 0.0 && m.is_finite()) {
         return None;

@@ -540,7 +540,8 @@ enum Branch {
     Transmitted,
 }
 
-/// A fixed-size stack of media, copied by value down the tree (no allocation).
+/// A fixed-size stack of media. Children borrow their parent's; a transmitted ray that enters
+/// or leaves a medium gets a new one on the stack frame (no allocation).
 #[derive(Clone, Copy)]
 struct Media {
     stack: [Medium; MEDIUM_STACK_DEPTH],
@@ -694,7 +695,7 @@ impl<Sh: Shader> Tracer<Sh> {
             depth: 0,
             weight: Rgb::WHITE,
             extra: Attenuation::None,
-            media: Media::new(self.settings.outside),
+            media: &Media::new(self.settings.outside),
             branch: Branch::Root,
             parent: None,
         };
@@ -919,7 +920,7 @@ impl<Sh: Shader> Tracer<Sh> {
                 refract(v, ng, eta_v, eta_t)
             }
         {
-            let media = if entering {
+            let media = &if entering {
                 node.media.pushed(Medium {
                     ior: m.ior,
                     attenuation: m.tt,
@@ -982,14 +983,14 @@ impl<Sh: Shader> Tracer<Sh> {
 }
 
 /// One ray of the tree, with what it inherits from its path.
-struct Node {
+struct Node<'m> {
     ray: Ray,
     kind: RayKind,
     depth: u32,
     weight: Rgb,
     /// The parent material's Tr for a reflected segment off its outside.
     extra: Attenuation,
-    media: Media,
+    media: &'m Media,
     branch: Branch,
     parent: Option<usize>,
 }

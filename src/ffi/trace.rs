@@ -323,6 +323,10 @@ impl LightBuf {
 struct CScene<'a> {
     s: &'a hall_scene,
     materials: &'a [hall_material],
+    /// The table converted and validated once (batches); empty: convert per hit (single rays,
+    /// where converting a large table per call would cost more than the hits do). An invalid
+    /// entry stays an error of the hits that use it, not of the call.
+    converted: Vec<Result<Material, hall_status>>,
     lights: LightBuf,
     ambient: Rgb,
     background: Rgb,
@@ -350,11 +354,17 @@ impl<'a> CScene<'a> {
         Ok(Self {
             s,
             materials,
+            converted: Vec::new(),
             lights: LightBuf::new(lights)?,
             ambient,
             background,
             error: Cell::new(None),
         })
+    }
+
+    /// Converts the whole material table once, for a batch of rays.
+    fn convert_table(&mut self) {
+        self.converted = self.materials.iter().map(Material::try_from).collect();
     }
 
     fn fail(&self, e: hall_status) {
@@ -385,10 +395,14 @@ impl<'a> CScene<'a> {
         if !point.is_finite() {
             return Err(bad);
         }
-        let ng = crate::optics::normalize(Vec3::from(h.geometric_normal)).ok_or(bad)?;
-        let ns = crate::optics::normalize(Vec3::from(h.shading_normal)).ok_or(bad)?;
-        let m = self.materials.get(h.material as usize).ok_or(bad)?;
-        let material = Material::try_from(m)?;
+        let ng = unit(h.geometric_normal).ok_or(bad)?;
+        let ns = unit(h.shading_normal).ok_or(bad)?;
+        let i = h.material as usize;
+        let material = if self.converted.is_empty() {
+            Material::try_from(self.materials.get(i).ok_or(bad)?)?
+        } else {
+            (*self.converted.get(i).ok_or(bad)?)?
+        };
         Ok(Hit {
             t: h.t,
             point,
@@ -478,6 +492,19 @@ impl Scene for CScene<'_> {
             return Rgb::BLACK;
         }
         c
+    }
+}
+
+/// Returns the host's normal as a unit vector: unchanged when it already is one (so a host's
+/// exact normals are not moved by an ulp), normalized otherwise; `None` for zero or non-finite.
+#[inline]
+fn unit(n: hall_vec3) -> Option<Vec3> {
+    let v = Vec3::from(n);
+    let l2 = v.length_squared();
+    if (l2 - 1.0).abs() <= 4.0 * f32::EPSILON {
+        Some(v)
+    } else {
+        crate::optics::normalize(v)
     }
 }
 
@@ -615,7 +642,8 @@ pub unsafe extern "C" fn hall_trace_batch(
             out_slice_arg(results, count)?;
             let tracer = AnyTracer::new(settings)?;
             // SAFETY: the caller's contract.
-            let scene = unsafe { CScene::new(scene)? };
+            let mut scene = unsafe { CScene::new(scene)? };
+            scene.convert_table();
             let mut first = hall_status::Ok;
             let mut stopped = false;
             for (i, ray) in rays.iter().enumerate() {
