@@ -8,11 +8,12 @@
 
 #![cfg(not(miri))]
 
+mod common;
+
 use hall::shapes;
 use hall::{Settings, Tracer};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::OnceLock;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -24,35 +25,8 @@ fn work_dir() -> PathBuf {
     d
 }
 
-/// Builds libhall.a and libhall.so once per test binary and returns their directory.
 fn libs() -> &'static Path {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let target = Path::new(env!("CARGO_TARGET_TMPDIR"))
-            .parent()
-            .unwrap()
-            .join("capi");
-        let status = Command::new(env!("CARGO"))
-            .current_dir(root())
-            .args([
-                "rustc",
-                "--lib",
-                "--features",
-                "capi",
-                "--crate-type",
-                "staticlib",
-                "--crate-type",
-                "cdylib",
-            ])
-            .arg("--target-dir")
-            .arg(&target)
-            .status()
-            .expect("run cargo rustc");
-        assert!(status.success(), "building the C libraries failed");
-        let dir = target.join("debug");
-        assert!(dir.join("libhall.a").exists() && dir.join("libhall.so").exists());
-        dir
-    })
+    common::c_libs()
 }
 
 enum Link {

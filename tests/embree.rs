@@ -7,6 +7,8 @@
 #[path = "../examples/support/mod.rs"]
 mod support;
 
+mod common;
+
 use hall::{Settings, Tracer};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -22,29 +24,7 @@ fn embree_installed() -> bool {
 /// links the host against the static one; returns the host's path.
 fn build_host() -> PathBuf {
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let target = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .parent()
-        .unwrap()
-        .join("capi");
-    let ok = Command::new(env!("CARGO"))
-        .current_dir(manifest)
-        .args([
-            "rustc",
-            "--lib",
-            "--features",
-            "capi",
-            "--crate-type",
-            "staticlib",
-            "--crate-type",
-            "cdylib",
-        ])
-        .arg("--target-dir")
-        .arg(&target)
-        .status()
-        .expect("cargo runs");
-    assert!(ok.success(), "building libhall.a failed");
-    let lib = target.join("debug").join("libhall.a");
-    assert!(lib.exists(), "{} missing", lib.display());
+    let lib = common::c_libs().join("libhall.a");
     let exe = Path::new(env!("CARGO_TARGET_TMPDIR")).join("embree_host");
     let out = Command::new("c++")
         .args(["-std=c++17", "-O2", "-Wall", "-Wextra", "-Werror"])
