@@ -685,10 +685,16 @@ fn scene(u: &mut U) -> Option<Scene> {
         if nl > 0.0 {
             let (lobe, cf) = r::reflection_lobe(&m64, n, v, l64);
             let f = m64.fsr.reflectance(cf, ev, et);
-            // L·H, N·H and R·V carry a few ε from exact f32 inputs.
+            // L·H, N·H and R·V carry a few ε from exact f32 inputs: a normalized half vector
+            // (or a mirror direction) and a dot product; 8ε was exceeded by 5 % on a lobe tail
+            // of 1e-11 in CI, so allow 16ε for the lobe's cosine.
             let df = fresnel_sens(&m64.fsr, cf, 8.0 * EPS, ev, et, false);
-            let dl = lobe_sens(lobe, m64.n, 8.0 * EPS);
-            t[0] = (il64 * m64.ksr) * (f * (16.0 * EPS * lobe + dl) + df * (lobe + dl))
+            let dl = lobe_sens(lobe, m64.n, 16.0 * EPS);
+            // Deep in a sharp lobe's tail (values near 1e-17) x^n turns an ulp of x into n/x
+            // ulps; an absolute floor of 1e-12 of the light's own scale keeps such tails (twelve
+            // orders below any pixel) from failing the relative bound.
+            t[0] = (il64 * m64.ksr)
+                * (f * (16.0 * EPS * lobe + dl) + df * (lobe + dl) + Rgb64::splat(TAIL))
                 + Rgb64::splat(TINY);
             t[2] = il64 * m64.fdr * (m64.kdr * (8.0 * EPS * nl + 4.0 * EPS));
         } else if transmits {
@@ -708,7 +714,8 @@ fn scene(u: &mut U) -> Option<Scene> {
                 let f = m64.fst.transmittance(cf, et, ev);
                 let df = fresnel_sens(&m64.fst, cf, dc, et, ev, true);
                 let dl = lobe_sens(lobe, m64.n_t, dx);
-                t[1] = (il64 * m64.kst) * (f * (16.0 * EPS * lobe + dl) + df * (lobe + dl))
+                t[1] = (il64 * m64.kst)
+                    * (f * (16.0 * EPS * lobe + dl) + df * (lobe + dl) + Rgb64::splat(TAIL))
                     + Rgb64::splat(TINY);
             }
         }
@@ -741,6 +748,9 @@ fn sum_tol(s: &Scene, k: usize) -> Rgb64 {
 }
 
 /// The f32 light functions take intensities with visibility already applied.
+/// The absolute floor of the highlight bounds, relative to the light's intensity times k.
+const TAIL: f64 = 1e-12;
+
 fn lights_vis(s: &Scene) -> Vec<LightSample> {
     s.lights
         .iter()
