@@ -140,17 +140,26 @@ impl Terms {
     #[inline]
     #[must_use]
     pub fn scaled(&self, w: Rgb) -> Self {
-        Self::from_array(self.to_array().map(|t| t * w))
+        // Field by field: the array round trip (to_array().map()) cost 5 % of a ray tree.
+        Self {
+            specular_reflection_lights: self.specular_reflection_lights * w,
+            specular_transmission_lights: self.specular_transmission_lights * w,
+            diffuse_lights: self.diffuse_lights * w,
+            specular_reflection_surfaces: self.specular_reflection_surfaces * w,
+            specular_transmission_surfaces: self.specular_transmission_surfaces * w,
+            ambient: self.ambient * w,
+        }
     }
 
     /// Adds `other` term by term.
     #[inline]
     pub fn accumulate(&mut self, other: &Self) {
-        let mut a = self.to_array();
-        for (x, y) in a.iter_mut().zip(other.to_array()) {
-            *x += y;
-        }
-        *self = Self::from_array(a);
+        self.specular_reflection_lights += other.specular_reflection_lights;
+        self.specular_transmission_lights += other.specular_transmission_lights;
+        self.diffuse_lights += other.diffuse_lights;
+        self.specular_reflection_surfaces += other.specular_reflection_surfaces;
+        self.specular_transmission_surfaces += other.specular_transmission_surfaces;
+        self.ambient += other.ambient;
     }
 }
 
