@@ -487,6 +487,58 @@ pub fn transmission_weight(m: &Material, g: &ShadingGeometry) -> Rgb {
     m.fst.transmittance(g.n.dot(g.v), g.eta_v, g.eta_t) * m.kst
 }
 
+/// The two traced rays of a node: their weights and the refracted direction.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RayWeights {
+    /// [`reflection_weight`]: ksr·Fsr(N·V), plus kst·Fst under total internal reflection.
+    pub reflection: Rgb,
+    /// [`transmission_weight`]: kst·Fst(N·V); black when nothing is transmitted.
+    pub transmission: Rgb,
+    /// The refracted direction about `g.n` when `transmission` is not black.
+    pub refracted: Option<Vec3>,
+}
+
+/// Returns both ray weights and the refracted direction at once: what
+/// [`reflection_weight`], [`transmission_weight`] and [`refract`] give separately (bit for
+/// bit), with the refraction computed once and, when Fsr and Fst are the same physical choice,
+/// one Fresnel evaluation (Fst = 1 − Fsr).
+#[inline]
+#[must_use]
+pub fn ray_weights(m: &Material, g: &ShadingGeometry) -> RayWeights {
+    let cos_v = g.n.dot(g.v);
+    let transmits = m.transmits();
+    let t = if transmits {
+        refract(g.v, g.n, g.eta_v, g.eta_t)
+    } else {
+        None
+    };
+    let shared = m.fst == m.fsr && m.fsr.depends_on_angle();
+    let fr =
+        (m.reflects() || (transmits && shared)).then(|| m.fsr.reflectance(cos_v, g.eta_v, g.eta_t));
+    let mut out = RayWeights {
+        reflection: match fr {
+            Some(f) if m.reflects() => f * m.ksr,
+            _ => Rgb::BLACK,
+        },
+        ..RayWeights::default()
+    };
+    if transmits {
+        let ft = match fr {
+            Some(f) if shared => f.complement(),
+            _ => m.fst.transmittance(cos_v, g.eta_v, g.eta_t),
+        };
+        if t.is_none() {
+            out.reflection += ft * m.kst;
+        } else {
+            out.transmission = ft * m.kst;
+            if !out.transmission.is_black() {
+                out.refracted = t;
+            }
+        }
+    }
+    out
+}
+
 /// Returns ksr Isr Fsr(N·V) Tr^Dsr: the mirror image of other surfaces.
 ///
 /// `isr` is the intensity arriving along the mirror direction and `dsr` the length of that

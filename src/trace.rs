@@ -237,6 +237,22 @@ pub trait Shader: Sync {
     fn reflection_weight(&self, m: &Material, g: &ShadingGeometry) -> Rgb;
     /// Returns the weight of the transmitted ray (black: no transmitted ray is traced).
     fn transmission_weight(&self, m: &Material, g: &ShadingGeometry) -> Rgb;
+    /// Returns both weights and the refracted direction about `g.n`, as the tracer uses them.
+    /// The default calls the two methods above and [`refract`]; a shader may compute them
+    /// together (the Hall shader refracts once and shares its Fresnel evaluation).
+    #[inline]
+    fn ray_weights(&self, m: &Material, g: &ShadingGeometry) -> shading::RayWeights {
+        let transmission = self.transmission_weight(m, g);
+        shading::RayWeights {
+            reflection: self.reflection_weight(m, g),
+            transmission,
+            refracted: if transmission.is_black() {
+                None
+            } else {
+                refract(g.v, g.n, g.eta_v, g.eta_t)
+            },
+        }
+    }
 }
 
 /// The Hall & Greenberg shader: the crate's [`shading`] functions, as the material chooses its
@@ -279,6 +295,10 @@ impl Shader for HallShader {
     #[inline]
     fn transmission_weight(&self, m: &Material, g: &ShadingGeometry) -> Rgb {
         shading::transmission_weight(m, g)
+    }
+    #[inline]
+    fn ray_weights(&self, m: &Material, g: &ShadingGeometry) -> shading::RayWeights {
+        shading::ray_weights(m, g)
     }
 }
 
@@ -889,7 +909,8 @@ impl<Sh: Shader> Tracer<Sh> {
                 node.branch
             }
         };
-        let wr = self.shader.reflection_weight(m, &g);
+        let weights = self.shader.ray_weights(m, &g);
+        let wr = weights.reflection;
         if !wr.is_black() {
             let mut r = reflect(v, n);
             if !(r.dot(ng) > 0.0) {
@@ -908,9 +929,9 @@ impl<Sh: Shader> Tracer<Sh> {
             };
             self.spawn(scene, &child, acc, rec);
         }
-        let wt = self.shader.transmission_weight(m, &g);
+        let wt = weights.transmission;
         if !wt.is_black()
-            && let Some(t) = refract(v, n, eta_v, eta_t)
+            && let Some(t) = weights.refracted
             // A shading normal can refract the ray back out on the viewer's side of the
             // geometric surface, where it would start below its own offset origin: refract
             // about the geometric normal instead (no transmitted ray if that is TIR).

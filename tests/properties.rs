@@ -673,3 +673,26 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// The tracer's combined `ray_weights` (one refraction, one shared Fresnel evaluation) is
+    /// bit for bit the separate `reflection_weight`, `transmission_weight` and `refract`, for
+    /// every Fresnel pairing (same physical choice on both sides, or different ones), grazing
+    /// views and both sides of the surface.
+    #[test]
+    fn combined_ray_weights_equal_the_separate_functions(
+        m in bounded_material(),
+        same in any::<bool>(),
+        (g, _l) in geometry_and_light(),
+    ) {
+        let m = if same { Material { fst: m.fsr, ..m } } else { m };
+        let w = shading::ray_weights(&m, &g);
+        let bits = |c: Rgb| channels(c).map(f32::to_bits);
+        prop_assert_eq!(bits(w.reflection), bits(shading::reflection_weight(&m, &g)));
+        prop_assert_eq!(bits(w.transmission), bits(shading::transmission_weight(&m, &g)));
+        let t = if w.transmission.is_black() { None } else { hall::refract(g.v, g.n, g.eta_v, g.eta_t) };
+        prop_assert_eq!(w.refracted, t);
+    }
+}
