@@ -293,10 +293,13 @@ fn reflection_lobe(m: &Material, g: &ShadingGeometry, l: Vec3, p: PowerMethod) -
         }
         SpecularLobe::Phong => {
             let r = reflect(l, g.n);
-            (
-                specular_power_with(r.dot(g.v), m.n, p),
-                l.dot(half_vector(g.v, l)),
-            )
+            // The half vector only gives Fsr its angle: skip it for a constant Fsr.
+            let cos_f = if m.fsr.depends_on_angle() {
+                l.dot(half_vector(g.v, l))
+            } else {
+                1.0
+            };
+            (specular_power_with(r.dot(g.v), m.n, p), cos_f)
         }
     }
 }

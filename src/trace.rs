@@ -228,7 +228,9 @@ pub fn occlusion_by_closest_hit<S: Scene + ?Sized>(scene: &S, ray: &Ray, offset:
 /// viewer ([`ShadingGeometry`]); a shader must return finite, non-negative colors for finite
 /// input.
 pub trait Shader: Sync {
-    /// Returns one light's direct terms; `light.intensity` already carries the shadow
+    /// Returns one light's direct terms for `light.intensity`. They must scale linearly with
+    /// the intensity, channel by channel: the tracer shades with the unshadowed intensity, casts
+    /// the shadow ray only when some term is non-zero, and multiplies the terms by the shadow
     /// transmittance.
     fn light_terms(&self, m: &Material, g: &ShadingGeometry, light: &LightSample) -> LightTerms;
     /// Returns the ambient term for ambient light `ia`.
@@ -780,14 +782,7 @@ impl<Sh: Shader> Tracer<Sh> {
             None => None,
         };
         let Some(hit) = hit else {
-            let mut l = scene.background(ray.direction);
-            let medium = &node.media.top().attenuation;
-            if !medium.is_none() {
-                l *= medium.eval(f32::INFINITY);
-            }
-            if !node.extra.is_none() {
-                l *= node.extra.eval(f32::INFINITY);
-            }
+            let l = scene.background(ray.direction) * node.segment_attenuation(f32::INFINITY);
             acc.add_leaf(node.kind, node.branch, node.weight * l);
             if R::ENABLED {
                 rec.update(id, |n| {
@@ -800,14 +795,7 @@ impl<Sh: Shader> Tracer<Sh> {
         acc.counters.nodes += 1;
 
         // Attenuation along the segment that ends here.
-        let mut w = node.weight;
-        let medium = &node.media.top().attenuation;
-        if !medium.is_none() {
-            w *= medium.eval(hit.t);
-        }
-        if !node.extra.is_none() {
-            w *= node.extra.eval(hit.t);
-        }
+        let w = node.weight * node.segment_attenuation(hit.t);
 
         let m = &hit.material;
         let d = ray.direction;
@@ -850,6 +838,17 @@ impl<Sh: Shader> Tracer<Sh> {
             if !((nl > 0.0 && lit_front) || (nl < 0.0 && lit_back)) || s.intensity.is_black() {
                 continue;
             }
+            // Shade unshadowed first: a light whose terms are all zero here (outside the
+            // transmitted lobe's cone, a highlight that underflows) needs no shadow ray. Light
+            // terms are linear in the intensity (the Shader contract), so the transmittance
+            // scales them afterwards.
+            let lt = self.shader.light_terms(m, &g, &s);
+            if lt.specular_reflection.is_black()
+                && lt.specular_transmission.is_black()
+                && lt.diffuse.is_black()
+            {
+                continue;
+            }
             let side = if ng.dot(s.l) >= 0.0 { ng } else { -ng };
             let origin = self.settings.offset.apply(p, side, hit.error);
             let t_max = if s.distance.is_finite() {
@@ -869,14 +868,11 @@ impl<Sh: Shader> Tracer<Sh> {
             if vis.is_black() {
                 continue;
             }
-            let lt = self.shader.light_terms(
-                m,
-                &g,
-                &LightSample {
-                    intensity: s.intensity * vis,
-                    ..s
-                },
-            );
+            let lt = LightTerms {
+                specular_reflection: lt.specular_reflection * vis,
+                specular_transmission: lt.specular_transmission * vis,
+                diffuse: lt.diffuse * vis,
+            };
             local.specular_reflection_lights += lt.specular_reflection;
             local.specular_transmission_lights += lt.specular_transmission;
             local.diffuse_lights += lt.diffuse;
@@ -1028,6 +1024,23 @@ pub const SHADING_NORMAL_MIN_COS: f32 = 1e-3;
 #[must_use]
 pub fn keep_on_viewer_side(n: Vec3, v: Vec3) -> Option<Vec3> {
     crate::optics::normalize(n + (SHADING_NORMAL_MIN_COS - n.dot(v)) * v).filter(|b| b.dot(v) > 0.0)
+}
+
+impl Node<'_> {
+    /// The attenuation of this ray's segment over distance `d`: the medium it travels through,
+    /// and the parent's Tr for a reflection off its outside.
+    #[inline]
+    fn segment_attenuation(&self, d: f32) -> Rgb {
+        let mut a = Rgb::WHITE;
+        let medium = &self.media.top().attenuation;
+        if !medium.is_none() {
+            a *= medium.eval(d);
+        }
+        if !self.extra.is_none() {
+            a *= self.extra.eval(d);
+        }
+        a
+    }
 }
 
 /// Returns `true` when a host's hit can be shaded.
