@@ -137,10 +137,10 @@ fn sphere_roots(s: &Sphere, ray: &Ray) -> Option<(f32, f32)> {
 }
 
 impl Sphere {
-    fn intersect(&self, ray: &Ray) -> Option<(f32, usize)> {
+    fn intersect(&self, ray: &Ray) -> Option<f32> {
         let (t0, t1) = sphere_roots(self, ray)?;
         let t = if t0 > 0.0 { t0 } else { t1 };
-        (t > 0.0 && t < ray.t_max).then_some((t, 0))
+        (t > 0.0 && t < ray.t_max).then_some(t)
     }
 
     fn hit(&self, ray: &Ray, t: f32) -> Hit {
@@ -168,7 +168,7 @@ impl Plane {
         self.normal.any_orthonormal_pair()
     }
 
-    fn intersect(&self, ray: &Ray) -> Option<(f32, usize)> {
+    fn intersect(&self, ray: &Ray) -> Option<f32> {
         let denom = self.normal.dot(ray.direction);
         if denom == 0.0 {
             return None;
@@ -184,7 +184,7 @@ impl Plane {
                 return None;
             }
         }
-        Some((t, 0))
+        Some(t)
     }
 
     fn hit(&self, ray: &Ray, t: f32) -> Hit {
@@ -209,8 +209,8 @@ impl Plane {
 impl Shape {
     fn intersect(&self, ray: &Ray) -> Option<f32> {
         match self {
-            Shape::Sphere(s) => s.intersect(ray).map(|x| x.0),
-            Shape::Plane(p) => p.intersect(ray).map(|x| x.0),
+            Shape::Sphere(s) => s.intersect(ray),
+            Shape::Plane(p) => p.intersect(ray),
         }
     }
 
@@ -347,8 +347,7 @@ impl Scene for ListScene {
                     }
                 }
                 Shape::Plane(p) => {
-                    if let Some((t, _)) = p.intersect(ray) {
-                        let _ = t;
+                    if p.intersect(ray).is_some() {
                         let cos = p.normal.dot(ray.direction);
                         tr *= shadow_filter(m, cos, cos < 0.0);
                     }
