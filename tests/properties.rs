@@ -696,3 +696,30 @@ proptest! {
         prop_assert_eq!(w.refracted, t);
     }
 }
+
+/// Our proptest build must not panic in its own float-range sampler (Cargo.toml's
+/// `[profile.dev.package.proptest]` turns proptest's debug assertions off). proptest 1.12
+/// samples `a..b` with |a| < |b| downward from `b` on a grid of ulp(b); when `a` is off that
+/// grid the last cell reaches below `a`, the draw is clamped to `a` as designed, and a debug
+/// assertion with the wrong sign then panics. In 0.01..0.5 that is one draw in about 10^7 (it
+/// failed CI once, in `terms_total_is_the_sum_of_the_six`); this range is three grid cells
+/// wide, so the clamp comes about once in six draws.
+#[test]
+fn float_ranges_off_the_sampler_grid_do_not_panic() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    let high = 1.0f32 + 2.0 * EPS; // grid step ulp(high) = 2^-23
+    let low = 1.0f32 - EPS / 2.0; // an odd multiple of 2^-24: off the grid
+    let mut runner = TestRunner::new_with_rng(
+        Config::default(),
+        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+    );
+    let mut clamped = 0;
+    for _ in 0..1000 {
+        let v = (low..high).new_tree(&mut runner).unwrap().current();
+        assert!((low..high).contains(&v), "{v} outside {low}..{high}");
+        clamped += usize::from(v == low);
+    }
+    // The clamp path, the one that used to panic, was taken.
+    assert!(clamped > 0);
+}
