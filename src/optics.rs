@@ -98,6 +98,14 @@ pub fn reflect(v: Vec3, n: Vec3) -> Vec3 {
 /// reflectance is below 1. Grazing transmission (sin²θ_t = 1 exactly) counts as TIR, as in pbrt,
 /// and so does a relative index beyond [`MAX_INDEX_RATIO`] either way.
 /// `None` also for NaN input (the comparison fails).
+///
+/// Evaluated in f64 from the f32 inputs: c² and η² are exact there, so sin²θ_t = η²(1 − c²)
+/// carries two roundings of 2⁻⁵³, and the decision is monotone in `cos_i` (one switch from TIR
+/// to transmission as the cosine grows, for every η) and exact to f64 resolution. In f32,
+/// (1 − c)(1 + c) is not monotone at the ulp level and the decision flickered back and forth
+/// near the critical angle of nearly matched indices. The f64 radicand also keeps cos θ_t
+/// accurate to an f32 rounding right up to the critical angle, where f32 lost half its digits
+/// to the cancellation in 1 − sin²θ_t. Scalar f64 costs the same as f32 here.
 #[inline]
 pub(crate) fn cos_transmitted(cos_i: f32, eta: f32) -> Option<f32> {
     // Absurd relative indices count as TIR too, so refract and Fresnel keep one predicate.
@@ -105,12 +113,12 @@ pub(crate) fn cos_transmitted(cos_i: f32, eta: f32) -> Option<f32> {
         return None;
     }
     // Clamp to 1 without `min`, which would turn NaN into 1.
-    let c = if cos_i > 1.0 { 1.0 } else { cos_i };
-    // 1 − c² as (1 − c)(1 + c): exact near normal incidence, never negative for c ≤ 1.
-    let sin2_i = (1.0 - c) * (1.0 + c);
-    let sin2_t = eta * eta * sin2_i;
+    let c = f64::from(if cos_i > 1.0 { 1.0 } else { cos_i });
+    let eta = f64::from(eta);
+    // c·c and η·η are exact (48-bit products); 1 − c² rounds once, the product once.
+    let sin2_t = (eta * eta) * (1.0 - c * c);
     if sin2_t < 1.0 {
-        Some((1.0 - sin2_t).sqrt())
+        Some((1.0 - sin2_t).sqrt() as f32)
     } else {
         None
     }

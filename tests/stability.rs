@@ -212,6 +212,10 @@ fn tir_predicate_is_shared_ulp_by_ulp_across_the_critical_cosine() {
             ..Material::glass()
         };
         let (mut tir_seen, mut transmit_seen) = (false, false);
+        // The decision as the cosine grows one ulp at a time: TIR, then transmission, with
+        // exactly one switch (the predicate is evaluated in f64, so it is monotone in c).
+        let mut previous_tir = None;
+        let mut switches = 0;
         for k in -20000i32..=20000 {
             let c = f32::from_bits((crit.to_bits() as i32 + k) as u32);
             for side in [1.0f32, -1.0] {
@@ -253,10 +257,19 @@ fn tir_predicate_is_shared_ulp_by_ulp_across_the_critical_cosine() {
                 }
             }
             // Against the exact predicate (f64 from the same f32 inputs): cos below the critical
-            // one is TIR, above it transmits, outside a band of 8 ulps of the radicand. Inside
-            // the band the f32 decision may flicker: (1 − c)(1 + c) is not monotone in c at the
-            // ulp level (for 1.001 → 1 it switched 23 times within ±3000 ulps of c).
+            // one is TIR, above it transmits, outside a band of 8 ulps of the radicand (hall
+            // rounds η_i/η_t to f32 first). When the radicand was formed in f32 the decision
+            // flickered inside the band, (1 − c)(1 + c) not being monotone in c at the ulp level:
+            // for 1.001 → 1 it switched 23 times within ±3000 ulps of c.
             let tir = refract(at_cos(c), Vec3::Z, eta_i, eta_t).is_none();
+            if previous_tir.is_some_and(|p| p != tir) {
+                switches += 1;
+                assert!(
+                    !tir,
+                    "{eta_i}->{eta_t}: back to TIR as the cosine grew, at {c}"
+                );
+            }
+            previous_tir = Some(tir);
             let sin2_t = r * r * (1.0 - f64::from(c) * f64::from(c));
             let band = 8.0 * f64::from(EPS);
             if sin2_t >= 1.0 + band {
@@ -277,6 +290,7 @@ fn tir_predicate_is_shared_ulp_by_ulp_across_the_critical_cosine() {
             tir_seen && transmit_seen,
             "{eta_i}->{eta_t}: the sweep never left the band"
         );
+        assert_eq!(switches, 1, "{eta_i}->{eta_t}: the TIR decision flickered");
     }
 }
 
