@@ -54,7 +54,8 @@ enum hall_status
   HALL_STATUS_INVALID_MATERIAL = 3,
   // A scene callback returned an unusable hit: NaN or non-positive distance, a non-finite
   // point, a negative or non-finite error bound, a zero or non-finite normal, a material index
-  // past the table, or a return value other than 0, 1 or negative; or an unusable color: a
+  // past the table, or a return value other than 0, 1 or negative (an occlusion callback: other
+  // than 0 or negative); or an unusable color: a
   // NaN, infinite or negative shadow transmittance or background radiance.
   HALL_STATUS_INVALID_HIT = 4,
   // A scene callback reported failure (returned a negative value).
@@ -438,7 +439,9 @@ typedef struct hall_ray {
 
 // What the host's closest-hit callback reports.
 typedef struct hall_hit {
-  // Distance along the ray, in (0, t_max).
+  // Distance along the ray, in (0, t_max]. A hit at exactly t_max is accepted, because
+  // intersectors such as Embree treat the far end of the interval as inclusive; a NaN, zero,
+  // negative or infinite distance, or one past t_max, is an invalid hit.
   float t;
   // The hit point, computed from the surface where possible (e.g. from barycentrics).
   struct hall_vec3 point;
@@ -454,7 +457,8 @@ typedef struct hall_hit {
   float error;
 } hall_hit;
 
-// Closest-hit callback: find the closest hit of `*ray` with 0 < t < ray->t_max. Return 1 and
+// Closest-hit callback: find the closest hit of `*ray` with 0 < t < ray->t_max (t = t_max is
+// also accepted, for intersectors whose interval is inclusive). Return 1 and
 // fill `*hit` on a hit, 0 on a miss, a negative value on failure (the trace then stops with
 // `HALL_STATUS_CALLBACK_FAILED`). `ray` and `hit` are valid only during the call. May be called
 // from several threads at once when the host traces from several threads; must not unwind or
@@ -467,8 +471,10 @@ typedef int32_t (*hall_intersect_fn)(void *user_data,
 // through along `*ray` from t = 0 to ray->t_max: black as soon as an opaque surface is hit
 // (end the query there: an any-hit query), white when nothing is in the way, the product of the
 // filters of transmissive occluders otherwise (`hall_shadow_filter` computes a crossing's
-// filter; shadow rays are not refracted). Return 0 on success, a negative value on failure.
-// Channels above 1 are taken as 1; a NaN, infinite or negative channel stops the trace with
+// filter; shadow rays are not refracted). Return 0 on success, a negative value on failure
+// (`HALL_STATUS_CALLBACK_FAILED`); a positive value is outside the contract and stops the trace
+// with `HALL_STATUS_INVALID_HIT` (it is not a way to say "occluded"). Channels above 1 are
+// taken as 1; a NaN, infinite or negative channel stops the trace with
 // `HALL_STATUS_INVALID_HIT`. When NULL, hall walks the ray with the closest-hit callback.
 typedef int32_t (*hall_occlusion_fn)(void *user_data,
                                      const struct hall_ray *ray,

@@ -314,7 +314,7 @@ proptest! {
     #[test]
     fn traces_never_panic_and_report_every_failure(
         hit in any_hit(), rc in prop_oneof![Just(1), Just(0), Just(-1), Just(7)],
-        occ in proptest::option::of((prop_oneof![Just(0), Just(-3)], any_rgb())),
+        occ in proptest::option::of((prop_oneof![Just(0), Just(-3), Just(2)], any_rgb())),
         settings in any_settings(),
         origin in any_vec3(), dir in any_vec3(),
         mats in proptest::collection::vec(any_material(), 0..3),

@@ -112,7 +112,8 @@ pub enum hall_status {
     InvalidMaterial = 3,
     /// A scene callback returned an unusable hit: NaN or non-positive distance, a non-finite
     /// point, a negative or non-finite error bound, a zero or non-finite normal, a material index
-    /// past the table, or a return value other than 0, 1 or negative; or an unusable color: a
+    /// past the table, or a return value other than 0, 1 or negative (an occlusion callback: other
+    /// than 0 or negative); or an unusable color: a
     /// NaN, infinite or negative shadow transmittance or background radiance.
     InvalidHit = 4,
     /// A scene callback reported failure (returned a negative value).

@@ -34,7 +34,9 @@ pub struct hall_ray {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct hall_hit {
-    /// Distance along the ray, in (0, t_max).
+    /// Distance along the ray, in (0, t_max]. A hit at exactly t_max is accepted, because
+    /// intersectors such as Embree treat the far end of the interval as inclusive; a NaN, zero,
+    /// negative or infinite distance, or one past t_max, is an invalid hit.
     pub t: f32,
     /// The hit point, computed from the surface where possible (e.g. from barycentrics).
     pub point: hall_vec3,
@@ -50,7 +52,8 @@ pub struct hall_hit {
     pub error: f32,
 }
 
-/// Closest-hit callback: find the closest hit of `*ray` with 0 < t < ray->t_max. Return 1 and
+/// Closest-hit callback: find the closest hit of `*ray` with 0 < t < ray->t_max (t = t_max is
+/// also accepted, for intersectors whose interval is inclusive). Return 1 and
 /// fill `*hit` on a hit, 0 on a miss, a negative value on failure (the trace then stops with
 /// `HALL_STATUS_CALLBACK_FAILED`). `ray` and `hit` are valid only during the call. May be called
 /// from several threads at once when the host traces from several threads; must not unwind or
@@ -63,8 +66,10 @@ pub type hall_intersect_fn = Option<
 /// through along `*ray` from t = 0 to ray->t_max: black as soon as an opaque surface is hit
 /// (end the query there: an any-hit query), white when nothing is in the way, the product of the
 /// filters of transmissive occluders otherwise (`hall_shadow_filter` computes a crossing's
-/// filter; shadow rays are not refracted). Return 0 on success, a negative value on failure.
-/// Channels above 1 are taken as 1; a NaN, infinite or negative channel stops the trace with
+/// filter; shadow rays are not refracted). Return 0 on success, a negative value on failure
+/// (`HALL_STATUS_CALLBACK_FAILED`); a positive value is outside the contract and stops the trace
+/// with `HALL_STATUS_INVALID_HIT` (it is not a way to say "occluded"). Channels above 1 are
+/// taken as 1; a NaN, infinite or negative channel stops the trace with
 /// `HALL_STATUS_INVALID_HIT`. When NULL, hall walks the ray with the closest-hit callback.
 pub type hall_occlusion_fn = Option<
     unsafe extern "C" fn(
@@ -459,8 +464,12 @@ impl Scene for CScene<'_> {
         };
         // SAFETY: the host's callback, called as its contract says.
         let rc = unsafe { f(self.s.user_data, &r, &mut t) };
-        if rc < 0 {
-            self.fail(hall_status::CallbackFailed);
+        if rc != 0 {
+            self.fail(if rc < 0 {
+                hall_status::CallbackFailed
+            } else {
+                hall_status::InvalidHit
+            });
             return Rgb::BLACK;
         }
         let t = Rgb::from(t);

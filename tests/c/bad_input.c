@@ -492,10 +492,12 @@ typedef enum {
     HIT_NAN_ERROR,
     HIT_NEGATIVE_ERROR,
     HIT_RETURN_7,
+    HIT_AT_T_MAX,
+    HIT_PAST_T_MAX,
     HIT_FAIL
 } hit_mode;
 
-typedef enum { OCC_GOOD, OCC_NAN, OCC_NEGATIVE, OCC_FAIL } occlusion_mode;
+typedef enum { OCC_GOOD, OCC_NAN, OCC_NEGATIVE, OCC_FAIL, OCC_RETURN_1 } occlusion_mode;
 typedef enum { BG_GOOD, BG_NAN, BG_NEGATIVE } background_mode;
 
 #define COLUMNS 8
@@ -524,6 +526,19 @@ static int32_t world_intersect(void *user_data, const hall_ray *ray, hall_hit *h
     }
     if (mode == HIT_RETURN_7) {
         return 7;
+    }
+    if ((mode == HIT_AT_T_MAX || mode == HIT_PAST_T_MAX) && isfinite(ray->t_max)) {
+        /* A hit at the far end of a finite interval (a shadow ray walked with intersect), or
+           one float past it. */
+        t = mode == HIT_AT_T_MAX ? ray->t_max : nextafterf(ray->t_max, INFINITY);
+        hit->t = t;
+        hit->point = v3(ray->origin.x + t * ray->direction.x, ray->origin.y + t * ray->direction.y,
+                        ray->origin.z + t * ray->direction.z);
+        hit->geometric_normal = v3(0, 0, 1);
+        hit->shading_normal = v3(0, 0, 1);
+        hit->material = 0;
+        hit->error = 0.0f;
+        return 1;
     }
     if (mode == HIT_MISS || !(ray->direction.z < 0.0f)) {
         return 0;
@@ -565,6 +580,7 @@ static int32_t world_occlusion(void *user_data, const hall_ray *ray, hall_rgb *t
     case OCC_NAN: *transmittance = rgb(1, NAN, 1); break;
     case OCC_NEGATIVE: *transmittance = rgb(1, 1, -1); break;
     case OCC_FAIL: return -3;
+    case OCC_RETURN_1: *transmittance = rgb(0, 0, 0); return 1;
     default: *transmittance = rgb(1, 1, 1); break;
     }
     return 0;
@@ -817,6 +833,25 @@ static void trace_callbacks(void) {
     CHECK_FAILS(out, hall_trace(&f.settings, &f.scene, &ray, &out), HALL_STATUS_INVALID_HIT);
     f.world.occlusion = OCC_FAIL;
     CHECK_FAILS(out, hall_trace(&f.settings, &f.scene, &ray, &out), HALL_STATUS_CALLBACK_FAILED);
+    /* A positive return is outside the contract (0 or negative), not a way to say "occluded". */
+    f.world.occlusion = OCC_RETURN_1;
+    CHECK_FAILS(out, hall_trace(&f.settings, &f.scene, &ray, &out), HALL_STATUS_INVALID_HIT);
+
+    /* The far end of the interval: a hit at exactly t_max is accepted (intersectors such as
+       Embree treat it as inclusive) and blocks the point light; one float past it is invalid.
+       Shadow rays walked with intersect carry the finite t_max (the distance to the light). */
+    fixture_init(&f);
+    f.scene.occlusion = NULL;
+    CHECK_STATUS(hall_trace(&f.settings, &f.scene, &ray, &out), HALL_STATUS_OK);
+    {
+        hall_rgb lit_by_both = out.color;
+        f.world.modes[0] = HIT_AT_T_MAX;
+        CHECK_STATUS(hall_trace(&f.settings, &f.scene, &ray, &out), HALL_STATUS_OK);
+        CHECK(out.color.r < lit_by_both.r && out.color.g < lit_by_both.g);
+        CHECK(lit(out.color));
+    }
+    f.world.modes[0] = HIT_PAST_T_MAX;
+    CHECK_FAILS(out, hall_trace(&f.settings, &f.scene, &ray, &out), HALL_STATUS_INVALID_HIT);
 
     /* Background: a ray that misses sees NaN or negative radiance. */
     fixture_init(&f);
