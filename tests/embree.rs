@@ -1,7 +1,8 @@
 //! The Embree C++ host (`examples/embree/host.cpp`) against the Rust obvhs host
 //! (`examples/mesh.rs`): both build the same scene in code and must render the same image,
 //! mean absolute difference ≤ 1/255 and no channel off by more than 2/255 on ≥ 99.9 % of the
-//! pixels. Skipped (with a message) when Embree 3 is not installed; `.ci/run` installs it.
+//! pixels. Fails when Embree 3 is not installed (`.ci/run` installs it) unless HALL_SKIP_EMBREE=1
+//! asks to skip it, so it never passes by skipping unnoticed.
 
 #[allow(dead_code)]
 #[path = "../examples/support/mod.rs"]
@@ -71,10 +72,15 @@ fn read_ppm(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
 
 #[test]
 fn embree_host_renders_the_rust_hosts_image() {
-    if !embree_installed() {
-        println!("SKIPPED: Embree 3 is not installed (apt-get install libembree-dev)");
+    if std::env::var_os("HALL_SKIP_EMBREE").is_some() {
+        println!("HALL_SKIP_EMBREE set: the Embree host comparison skipped");
         return;
     }
+    assert!(
+        embree_installed(),
+        "Embree 3 is not installed: apt-get install libembree-dev (`.ci/run` does), or set \
+         HALL_SKIP_EMBREE=1 to skip this comparison on purpose"
+    );
     let exe = build_host();
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
     let tmp = Path::new(env!("CARGO_TARGET_TMPDIR"));
