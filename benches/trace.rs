@@ -42,6 +42,7 @@ fn per_pixel(c: &mut Criterion) {
     for (scene_name, (scene, cam)) in [
         ("default", shapes::default_scene(1.0)),
         ("glass", shapes::glass_scene(1.0)),
+        ("diffuse", shapes::diffuse_scene(1.0)),
     ] {
         for (name, power, depth, eps) in [
             ("default", PowerMethod::Powf, 12, 1.0 / 1024.0),

@@ -400,21 +400,6 @@ fn errors(a: &Image, b: &Image) -> (f64, f64) {
 // ---------------------------------------------------------------------------------------------
 // Scenes
 
-/// The default scene with every material made Lambertian (mirrors and glass become a light
-/// gray): no secondary rays at all.
-fn diffuse_scene() -> (ListScene, Camera) {
-    let (mut s, c) = shapes::default_scene(1.0);
-    s.map_materials(|m| {
-        let color = if m.kdr > 0.0 && !m.fdr.is_black() {
-            m.fdr
-        } else {
-            Rgb::splat(0.7)
-        };
-        *m = hall::Material::matte(color);
-    });
-    (s, c)
-}
-
 struct Row {
     scene: &'static str,
     cfg: Config,
@@ -747,7 +732,7 @@ fn run(a: &Args) -> DrawResult {
     let scenes: Vec<(&'static str, ListScene, Camera)> = {
         let (d, dc) = shapes::default_scene(1.0);
         let (g, gc) = shapes::glass_scene(1.0);
-        let (f, fc) = diffuse_scene();
+        let (f, fc) = shapes::diffuse_scene(1.0);
         vec![("default", d, dc), ("glass", g, gc), ("diffuse", f, fc)]
     };
     let configs = chart_configs(a.quick);

@@ -32,10 +32,12 @@ pub enum Surface {
 }
 
 impl Surface {
-    fn pick(&self, u: f32, v: f32) -> Material {
+    /// Returns the material at surface coordinates `uv()`, which only a checkerboard computes.
+    fn pick(&self, uv: impl FnOnce() -> (f32, f32)) -> Material {
         match *self {
             Surface::Uniform(m) => m,
             Surface::Checker { a, b, size } => {
+                let (u, v) = uv();
                 let i = (u / size).floor() as i64 + (v / size).floor() as i64;
                 if i.rem_euclid(2) == 0 { a } else { b }
             }
@@ -148,8 +150,6 @@ impl Sphere {
         let n = q.normalize_or_zero();
         // Reproject onto the sphere: the point is then accurate to a few ulps.
         let point = self.center + self.radius * n;
-        let u = n.z.atan2(n.x);
-        let v = n.y.clamp(-1.0, 1.0).acos();
         // c + r·n̂ rounds at the scale of |c| + r (a few ulps; 16 ulps is a safe margin).
         let error = POINT_ERROR_ULPS * (self.center.abs().max_element() + self.radius);
         Hit {
@@ -157,7 +157,11 @@ impl Sphere {
             point,
             geometric_normal: n,
             shading_normal: n,
-            material: self.surface.pick(u, v),
+            // Longitude and latitude, only for a checkered sphere (atan2 and acos are the
+            // costliest part of a hit).
+            material: self
+                .surface
+                .pick(|| (n.z.atan2(n.x), n.y.clamp(-1.0, 1.0).acos())),
             error,
         }
     }
@@ -191,8 +195,6 @@ impl Plane {
         let p = ray.at(t);
         // Reproject onto the plane.
         let point = p - self.normal.dot(p - self.point) * self.normal;
-        let (a, b) = self.axes();
-        let rel = point - self.point;
         // The reprojection rounds at the scale of the point and of the plane's anchor.
         let error = POINT_ERROR_ULPS * (point.abs().max_element() + self.point.abs().max_element());
         Hit {
@@ -201,7 +203,11 @@ impl Plane {
             point,
             geometric_normal: self.normal,
             shading_normal: self.normal,
-            material: self.surface.pick(rel.dot(a), rel.dot(b)),
+            material: self.surface.pick(|| {
+                let (a, b) = self.axes();
+                let rel = point - self.point;
+                (rel.dot(a), rel.dot(b))
+            }),
         }
     }
 }
@@ -555,6 +561,25 @@ pub fn default_scene(scale: f32) -> (ListScene, Camera) {
         42.0,
     );
     (scene, camera)
+}
+
+/// Returns [`default_scene`] with every material made Lambertian ([`Material::matte`]): a
+/// surface keeps its diffuse color when it has one, mirrors and glass become a light gray
+/// (0.7). No material reflects or transmits, so no secondary ray is cast: the tree is the
+/// primary ray and its shadow rays, the cheapest scene the tracer sees (the tradeoff's and the
+/// trace bench's diffuse-only case).
+#[must_use]
+pub fn diffuse_scene(scale: f32) -> (ListScene, Camera) {
+    let (mut s, c) = default_scene(scale);
+    s.map_materials(|m| {
+        let color = if m.kdr > 0.0 && !m.fdr.is_black() {
+            m.fdr
+        } else {
+            Rgb::splat(0.7)
+        };
+        *m = Material::matte(color);
+    });
+    (s, c)
 }
 
 /// Returns the glass-heavy scene of the benches and the trade-off chart: the default scene's
