@@ -28,8 +28,8 @@
 //! **Media.** The tracer keeps a small stack of the media a ray is inside (the outside medium at
 //! the bottom, air by default). A ray entering a transmissive surface pushes the material's
 //! inside (its index and its Tt attenuation); leaving it pops. So a ray leaving a medium sees the
-//! indices swapped, and nested dielectrics (a glass in water) see the right pair. Nesting deeper
-//! than [`MEDIUM_STACK_DEPTH`] keeps the innermost media.
+//! indices swapped, and nested dielectrics (a glass in water) see the right pair, at any
+//! nesting the depth cap allows ([`MEDIUM_STACK_DEPTH`]).
 //!
 //! **Attenuation.** Each segment is attenuated by the medium it travels through over its length
 //! (the material's Tt inside it, the outside medium's attenuation outside); a reflected segment
@@ -56,8 +56,9 @@ use glam::Vec3;
 /// No setting of [`Settings::max_depth`] can exceed this.
 pub const MAX_DEPTH_CAP: u32 = 32;
 
-/// How many media the tracer tracks a ray to be inside at once (the outside medium included).
-pub const MEDIUM_STACK_DEPTH: usize = 8;
+/// The most media a ray can be inside at once, the outside medium included: one per level of
+/// the tree below the cap. The tracer tracks all of them (none is ever dropped).
+pub const MEDIUM_STACK_DEPTH: usize = MAX_DEPTH_CAP as usize + 1;
 
 /// Shadow rays to a point light stop this fraction short of it, so a light placed on a surface
 /// is not shadowed by that surface.
@@ -562,45 +563,40 @@ enum Branch {
     Transmitted,
 }
 
-/// A fixed-size stack of media. Children borrow their parent's; a transmitted ray that enters
-/// or leaves a medium gets a new one on the stack frame (no allocation).
+/// The media a ray is inside, innermost first, as a list threaded through the tracer's stack
+/// frames: a transmitted ray entering a medium gets a new head that points at its parent's list;
+/// one leaving a medium uses its parent's tail. Nothing is copied or allocated but the new head
+/// (an array stack cost a 160-byte copy per primary ray and per entering ray), and no medium is
+/// ever dropped: each entry is one level of the tree, so the depth cap bounds the list.
 #[derive(Clone, Copy)]
-struct Media {
-    stack: [Medium; MEDIUM_STACK_DEPTH],
-    len: usize,
+struct Media<'a> {
+    top: Medium,
+    below: Option<&'a Media<'a>>,
 }
 
-impl Media {
+impl<'a> Media<'a> {
     fn new(outside: Medium) -> Self {
         Self {
-            stack: [outside; MEDIUM_STACK_DEPTH],
-            len: 1,
+            top: outside,
+            below: None,
         }
     }
     fn top(&self) -> &Medium {
-        &self.stack[self.len - 1]
+        &self.top
     }
-    /// The medium a ray leaving the top one enters.
+    /// The medium a ray leaving the top one enters (the outside medium stays when it is the
+    /// only one: a ray leaving a surface it never entered).
     fn below_top(&self) -> &Medium {
-        &self.stack[self.len.saturating_sub(2)]
+        self.below.map_or(&self.top, |b| &b.top)
     }
-    fn pushed(&self, m: Medium) -> Self {
-        let mut s = *self;
-        if s.len < MEDIUM_STACK_DEPTH {
-            s.len += 1;
-        } else {
-            // Full: drop the outermost medium above the outside.
-            s.stack.copy_within(2.., 1);
+    fn pushed(&'a self, m: Medium) -> Self {
+        Self {
+            top: m,
+            below: Some(self),
         }
-        s.stack[s.len - 1] = m;
-        s
     }
-    fn popped(&self) -> Self {
-        let mut s = *self;
-        if s.len > 1 {
-            s.len -= 1;
-        }
-        s
+    fn popped(&'a self) -> &'a Self {
+        self.below.unwrap_or(self)
     }
 }
 
@@ -937,11 +933,13 @@ impl<Sh: Shader> Tracer<Sh> {
                 refract(v, ng, eta_v, eta_t)
             }
         {
-            let media = &if entering {
-                node.media.pushed(Medium {
+            let entered;
+            let media = if entering {
+                entered = node.media.pushed(Medium {
                     ior: m.ior,
                     attenuation: m.tt,
-                })
+                });
+                &entered
             } else {
                 node.media.popped()
             };
@@ -1007,7 +1005,7 @@ struct Node<'m> {
     weight: Rgb,
     /// The parent material's Tr for a reflected segment off its outside.
     extra: Attenuation,
-    media: &'m Media,
+    media: &'m Media<'m>,
     branch: Branch,
     parent: Option<usize>,
 }

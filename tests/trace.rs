@@ -548,3 +548,76 @@ fn nested_dielectrics_use_the_surrounding_medium() {
         "glass → water: {sin_i} {sin_t}"
     );
 }
+
+/// The chain of transmitted rays from the root of `tree`, in order.
+fn transmitted_chain(tree: &RayTree) -> Vec<&hall::record::TreeNode> {
+    let mut chain = Vec::new();
+    let mut at = 0;
+    while let Some(i) = tree
+        .nodes
+        .iter()
+        .position(|n| n.kind == RayKind::Transmission && n.parent == Some(at))
+    {
+        chain.push(&tree.nodes[i]);
+        at = i;
+    }
+    chain
+}
+
+#[test]
+fn deeply_nested_media_are_all_tracked() {
+    // Twelve concentric diamond shells, pure transmitters (no reflected ray), so a ray through
+    // them crosses 24 interfaces. Only the outermost two are diamond/air: the 22 inner ones are
+    // index-matched and pass the ray straight on. So the ray must leave exactly as it leaves a
+    // single diamond sphere. A media stack that dropped entries (an array of 8 did) pops back to
+    // air while still inside diamond, and the inner exits refract.
+    let clear = Material {
+        ksr: 0.0,
+        fst: Fresnel::Constant(Rgb::WHITE),
+        tt: Attenuation::None,
+        ..Material::diamond()
+    };
+    let shells = 12;
+    let scene = |count: usize| ListScene {
+        shapes: (0..count)
+            .map(|k| glass_sphere(Vec3::ZERO, 2.0 - 0.15 * k as f32, clear))
+            .collect(),
+        lights: vec![],
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::WHITE),
+    };
+    let tracer = Tracer::new(Settings {
+        max_depth: MAX_DEPTH_CAP,
+        epsilon: 0.0,
+        ..Settings::default()
+    })
+    .unwrap();
+    let (origin, dir) = (Vec3::new(-5.0, 0.37, 0.21), Vec3::X);
+    let mut one = RayTree::new();
+    tracer.trace_with(&scene(1), origin, dir, &mut one).unwrap();
+    let mut many = RayTree::new();
+    tracer
+        .trace_with(&scene(shells), origin, dir, &mut many)
+        .unwrap();
+    let (one, many) = (transmitted_chain(&one), transmitted_chain(&many));
+    assert_eq!(one.len(), 2);
+    assert_eq!(many.len(), 2 * shells, "every interface crossed once");
+    // Inside, every index-matched crossing keeps the direction of the first refraction.
+    for n in &many[1..many.len() - 1] {
+        assert!(
+            (n.direction - many[0].direction).length() < 1e-6,
+            "an inner, index-matched crossing bent the ray: {} vs {}",
+            n.direction,
+            many[0].direction
+        );
+    }
+    let (a, b) = (
+        one.last().unwrap().direction,
+        many.last().unwrap().direction,
+    );
+    assert!(
+        (a - b).length() < 1e-5,
+        "exit through 12 shells {b} differs from exit through one {a}"
+    );
+    assert!(a.dot(dir) < 0.9999, "the outer surface did refract: {a}");
+}

@@ -11,7 +11,7 @@
 //!
 //! **What it mirrors of the f32 tracer**, so that the difference between the two is the
 //! approximations and not a different model: the media stack (a ray entering a transmissive
-//! surface pushes its index and Tt, leaving pops; the same [`MEDIUM_STACK_DEPTH`]), the
+//! surface pushes its index and Tt, leaving pops, no medium ever dropped), the
 //! attenuation of each segment by the medium it crosses and by the parent's Tr for a reflected
 //! segment off an outside, the TIR rule of the ray weights, shadow rays that stop
 //! [`SHADOW_EPSILON`] short of a point light and are not refracted (an opaque shape blocks,
@@ -31,7 +31,7 @@ use super::{
 };
 use crate::light::{Falloff, Light};
 use crate::shapes::{Camera, ListScene, Shape, Sky, Surface, grid_side};
-use crate::trace::{Counters, MEDIUM_STACK_DEPTH, SHADOW_EPSILON};
+use crate::trace::{Counters, SHADOW_EPSILON};
 use glam::DVec3;
 
 /// The reference tree's default depth limit.
@@ -489,36 +489,30 @@ struct Medium64 {
     attenuation: Attenuation64,
 }
 
-/// The media stack, as the f32 tracer's.
+/// The media a reference ray is inside, innermost first, linked through the stack frames as
+/// in the f32 tracer: entering pushes a new head, leaving takes the parent's tail, and the
+/// outside medium stays when a ray leaves a surface it never entered.
 #[derive(Clone, Copy)]
-struct Media64 {
-    stack: [Medium64; MEDIUM_STACK_DEPTH],
-    len: usize,
+struct Media64<'a> {
+    top: Medium64,
+    below: Option<&'a Media64<'a>>,
 }
 
-impl Media64 {
+impl<'a> Media64<'a> {
     fn top(&self) -> &Medium64 {
-        &self.stack[self.len - 1]
+        &self.top
     }
     fn below_top(&self) -> &Medium64 {
-        &self.stack[self.len.saturating_sub(2)]
+        self.below.map_or(&self.top, |b| &b.top)
     }
-    fn pushed(&self, m: Medium64) -> Self {
-        let mut s = *self;
-        if s.len < MEDIUM_STACK_DEPTH {
-            s.len += 1;
-        } else {
-            s.stack.copy_within(2.., 1);
+    fn pushed(&'a self, m: Medium64) -> Self {
+        Self {
+            top: m,
+            below: Some(self),
         }
-        s.stack[s.len - 1] = m;
-        s
     }
-    fn popped(&self) -> Self {
-        let mut s = *self;
-        if s.len > 1 {
-            s.len -= 1;
-        }
-        s
+    fn popped(&'a self) -> &'a Self {
+        self.below.unwrap_or(self)
     }
 }
 
@@ -551,11 +545,11 @@ impl Reference {
     #[must_use]
     pub fn trace(&self, origin: DVec3, direction: DVec3, counters: &mut Counters) -> Rgb64 {
         let media = Media64 {
-            stack: [Medium64 {
+            top: Medium64 {
                 ior: OUTSIDE_IOR,
                 attenuation: Attenuation64::None,
-            }; MEDIUM_STACK_DEPTH],
-            len: 1,
+            },
+            below: None,
         };
         counters.primary += 1;
         let ray = Ray64 {
@@ -598,7 +592,7 @@ impl Reference {
         ray: &Ray64,
         depth: u32,
         extra: Attenuation64,
-        media: &Media64,
+        media: &Media64<'_>,
         c: &mut Counters,
     ) -> Rgb64 {
         c.deepest = c.deepest.max(depth);
@@ -691,11 +685,13 @@ impl Reference {
                 && let Some(t) = refract(v, n, eta_v, eta_t)
             {
                 c.transmission += 1;
+                let entered;
                 let inner = if entering {
-                    media.pushed(Medium64 {
+                    entered = media.pushed(Medium64 {
                         ior: m.ior,
                         attenuation: m.tt,
-                    })
+                    });
+                    &entered
                 } else {
                     media.popped()
                 };
@@ -704,7 +700,7 @@ impl Reference {
                     direction: t,
                     t_max: f64::INFINITY,
                 };
-                color += wt * self.radiance(&r, depth + 1, Attenuation64::None, &inner, c);
+                color += wt * self.radiance(&r, depth + 1, Attenuation64::None, inner, c);
             }
         }
         color * segment
