@@ -379,6 +379,85 @@ fn timed<T>(runs: usize, mut f: impl FnMut() -> T) -> (T, f64, f64, f64) {
     )
 }
 
+/// Returns the number of pixels of `a` with a channel more than `tol` from `b`.
+fn pixels_over(a: &Image, b: &Image, tol: f64) -> usize {
+    a.px.iter()
+        .zip(&b.px)
+        .filter(|(p, q)| (0..3).any(|k| (p[k] - q[k]).abs() > tol))
+        .count()
+}
+
+/// The glass scene's worst pixels against the reference, with its checkered floor and with the
+/// floor made one color (`preset:exact` both times).
+struct GlassOutliers {
+    checker: (f64, f64, usize),
+    uniform: (f64, f64, usize),
+    pixels: usize,
+}
+
+impl GlassOutliers {
+    fn markdown(&self) -> String {
+        let row = |name: &str, (mae, p999, over): (f64, f64, usize)| {
+            format!(
+                "| {name} | {} | {} | {over} of {} |\n",
+                fmt_e(mae),
+                fmt_e(p999),
+                self.pixels
+            )
+        };
+        format!(
+            "\n## Where the glass scene's outliers come from\n\n`preset:exact` (depth 16, ε = 0) \
+             against the reference, as in the glass table, and again with the checkerboard \
+             floor made one color. Seen through several refractions the board shrinks, so \
+             checker edges pass within a ten-thousandth of a pixel of many sample positions; \
+             there f32 and f64 rays land on different squares (the reference itself jumps to \
+             the f32 value when its primary ray moves by 6e-5 pixel). Without the edges the \
+             p99.9 error is under 1/255; what remains are other edges (silhouettes and TIR \
+             boundaries seen through the glass).\n\n| floor | MAE | p99.9 | pixels off by > 1/255 |\n\
+             | --- | --- | --- | --- |\n{}{}",
+            row("checkered", self.checker),
+            row("one color", self.uniform)
+        )
+    }
+}
+
+/// Renders the glass scene's `preset:exact` against its reference, as it is and with its floor
+/// made uniform (each against its own reference).
+fn glass_outliers(configs: &[Config], size: (u32, u32), spp: u32) -> GlassOutliers {
+    let exact = configs
+        .iter()
+        .find(|c| c.name == "preset:exact")
+        .expect("the full run has preset:exact");
+    let measure = |scene: &ListScene, cam: &Camera| {
+        let reference = render_reference(&Reference::new(scene, cam), size, spp);
+        let img = render_f32(exact, &prepare(scene, exact), cam, size, spp);
+        let (mae, p999) = errors(&img, &reference);
+        (mae, p999, pixels_over(&img, &reference, 1.0 / 255.0))
+    };
+    let (mut g, gc) = shapes::glass_scene(1.0);
+    let with_checker = measure(&g, &gc);
+    for s in &mut g.shapes {
+        if let shapes::Shape::Plane(p) = s
+            && let shapes::Surface::Checker { a, .. } = p.surface
+        {
+            p.surface = shapes::Surface::Uniform(a);
+        }
+    }
+    let uniform = measure(&g, &gc);
+    eprintln!(
+        "glass outliers: checkered floor p99.9 {} ({} px > 1/255), one-color floor p99.9 {} ({} px)",
+        fmt_e(with_checker.1),
+        with_checker.2,
+        fmt_e(uniform.1),
+        uniform.2
+    );
+    GlassOutliers {
+        checker: with_checker,
+        uniform,
+        pixels: (size.0 * size.1) as usize,
+    }
+}
+
 /// Returns (MAE, p99.9 pixel error) of `a` against `b`.
 fn errors(a: &Image, b: &Image) -> (f64, f64) {
     let mut sum = 0.0;
@@ -826,6 +905,11 @@ fn run(a: &Args) -> DrawResult {
             }
         }
     }
+    let glass_edges = if a.quick {
+        None
+    } else {
+        Some(glass_outliers(&configs, size, spp))
+    };
     for (name, _, _) in &scenes {
         let idx: Vec<usize> = (0..rows.len())
             .filter(|&i| rows[i].scene == *name)
@@ -937,6 +1021,9 @@ fn run(a: &Args) -> DrawResult {
                 if r.pareto { "★" } else { "" }
             );
         }
+    }
+    if let Some(g) = &glass_edges {
+        md.push_str(&g.markdown());
     }
     let def = rows
         .iter()
