@@ -1,5 +1,6 @@
-//! Whole ray trees: per pixel on the default and the glass-heavy scene (f32 configurations
-//! and the f64 reference), and the default render on 1 and 2 threads.
+//! Whole ray trees: per pixel on the default, the glass-heavy and the diffuse-only scene (f32
+//! configurations, with and without the six-term breakdowns, and the f64 reference), and the
+//! default render (color only) on 1 and 2 threads.
 //!
 //! `cargo bench --bench trace`; `cargo test --benches` runs each once as a smoke test.
 //! Per-pixel benches trace a fixed 16 × 12 grid of pixels spread over a 320 × 240 image and
@@ -59,6 +60,19 @@ fn per_pixel(c: &mut Criterion) {
                 b.iter(|| trace_set(&t, black_box(&scene), &cam, &px))
             });
         }
+        // The same trees for their color alone (no six-term breakdowns), beside `default`.
+        let t = Tracer::new(Settings::default()).unwrap();
+        g.bench_function(format!("{scene_name}/default_color_only"), |b| {
+            b.iter(|| {
+                px.iter()
+                    .map(|&p| {
+                        shapes::render_pixel_color(&t, black_box(&scene), &cam, p, (W, H), 1)
+                            .counters
+                            .nodes
+                    })
+                    .sum::<u64>()
+            })
+        });
         let mut r = Reference::new(&scene, &cam);
         // Depth 12 keeps the exponential glass tree benchable; the tradeoff uses 16.
         r.max_depth = 12;
@@ -93,7 +107,7 @@ fn threads(c: &mut Criterion) {
                         .map(|y| {
                             (0..W)
                                 .map(|x| {
-                                    shapes::render_pixel(&t, &scene, &cam, (x, y), (W, H), 1)
+                                    shapes::render_pixel_color(&t, &scene, &cam, (x, y), (W, H), 1)
                                         .color
                                         .r
                                 })

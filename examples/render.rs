@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release --example render -- --help` lists the flags.
 
-use hall::shapes::{self, PixelResult};
+use hall::shapes::{self, PixelColor, PixelResult};
 use hall::{Bottom, Counters, Offset, PhongShader, RayTree, Rgb, Settings, Shader, Terms, Tracer};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -131,15 +131,39 @@ fn run<Sh: Shader>(a: &Args, tracer: Tracer<Sh>) -> Result<(), String> {
     let (scene, camera) = shapes::default_scene(a.scale);
     let (w, h) = (a.width, a.height);
     let start = Instant::now();
-    let pixels: Vec<PixelResult> = (0..h)
-        .into_par_iter()
-        .flat_map_iter(|y| {
-            let (tracer, scene, camera) = (&tracer, &scene, &camera);
-            (0..w).map(move |x| {
-                shapes::render_pixel(tracer, scene, camera, (x, y), (w, h), a.samples)
+    // Without passes, trace the color alone (the same image, bit for bit, without the cost of
+    // the per-term breakdowns).
+    let (pixels, passes): (Vec<PixelColor>, Option<Vec<PixelResult>>) = if a.passes {
+        let full: Vec<PixelResult> = (0..h)
+            .into_par_iter()
+            .flat_map_iter(|y| {
+                let (tracer, scene, camera) = (&tracer, &scene, &camera);
+                (0..w).map(move |x| {
+                    shapes::render_pixel(tracer, scene, camera, (x, y), (w, h), a.samples)
+                })
             })
-        })
-        .collect();
+            .collect();
+        let colors = full
+            .iter()
+            .map(|p| PixelColor {
+                color: p.color,
+                counters: p.counters,
+                failed: p.failed,
+            })
+            .collect();
+        (colors, Some(full))
+    } else {
+        let colors = (0..h)
+            .into_par_iter()
+            .flat_map_iter(|y| {
+                let (tracer, scene, camera) = (&tracer, &scene, &camera);
+                (0..w).map(move |x| {
+                    shapes::render_pixel_color(tracer, scene, camera, (x, y), (w, h), a.samples)
+                })
+            })
+            .collect();
+        (colors, None)
+    };
     let elapsed = start.elapsed().as_secs_f64();
     let mut c = Counters::default();
     let mut failed = 0u64;
@@ -175,7 +199,7 @@ fn run<Sh: Shader>(a: &Args, tracer: Tracer<Sh>) -> Result<(), String> {
         rayon::current_num_threads(),
         c.rays() as f64 / elapsed / 1e6
     );
-    if a.passes {
+    if let Some(pixels) = &passes {
         // Two decompositions of the same image: the equation at the first hit (what a
         // compositor expects: mirror images under "reflection from surfaces"), and the tree sum
         // (every node's light under its own term, weighted by its path).

@@ -296,8 +296,9 @@ fn render_with<Sh: Shader>(
     spp: u32,
     parallel: bool,
 ) -> Image {
+    // Color only: the chart is about the image, not the render passes.
     let pixel = |x: u32, y: u32| {
-        let p = shapes::render_pixel(t, scene, cam, (x, y), (w, h), spp);
+        let p = shapes::render_pixel_color(t, scene, cam, (x, y), (w, h), spp);
         (p.color, p.counters)
     };
     let out: Vec<(Rgb, Counters)> = if parallel {

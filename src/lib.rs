@@ -72,8 +72,8 @@ pub use optics::{half_vector, ior, reflect, refract, transmission_half_vector};
 pub use record::RayTree;
 pub use shading::{PowerMethod, ShadingGeometry, Terms};
 pub use trace::{
-    Bottom, Counters, HallShader, Hit, Medium, PhongShader, Ray, Scene, Settings, Shader, Trace,
-    TraceError, Tracer,
+    Bottom, ColorTrace, Counters, HallShader, Hit, Medium, PhongShader, Ray, Scene, Settings,
+    Shader, Trace, TraceError, Tracer,
 };
 
 /// The README's examples, compiled and run as doc tests.

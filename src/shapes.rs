@@ -442,6 +442,17 @@ pub struct PixelResult {
     pub failed: u32,
 }
 
+/// The mean color of one pixel from [`render_pixel_color`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PixelColor {
+    /// Mean color, identical to [`PixelResult::color`].
+    pub color: Rgb,
+    /// Counters summed over the samples.
+    pub counters: Counters,
+    /// Samples whose trace failed; they count as black.
+    pub failed: u32,
+}
+
 /// Returns the side of the stratified sample grid for `samples` samples per pixel: the
 /// samples are the centres of an n × n grid of cells with n = round(√samples), at least 1
 /// (so 4 gives 2 × 2, 1 the pixel centre). The positions are fixed, not jittered, so every
@@ -476,6 +487,37 @@ pub fn render_pixel<S: Scene + ?Sized, Sh: Shader>(
                     out.first_hit
                         .accumulate(&t.first_hit.scaled(Rgb::splat(inv)));
                     out.background += t.background * inv;
+                    out.counters.add(&t.counters);
+                }
+                Err(_) => out.failed += 1,
+            }
+        }
+    }
+    out
+}
+
+/// As [`render_pixel`], for the color alone: each sample is traced with
+/// [`Tracer::trace_color`], so the mean color and the counters are the same, bit for bit,
+/// without the cost of the per-term means. What a render that writes no passes should call.
+pub fn render_pixel_color<S: Scene + ?Sized, Sh: Shader>(
+    tracer: &Tracer<Sh>,
+    scene: &S,
+    camera: &Camera,
+    (px, py): (u32, u32),
+    (width, height): (u32, u32),
+    samples: u32,
+) -> PixelColor {
+    let n = grid_side(samples);
+    let mut out = PixelColor::default();
+    let inv = 1.0 / (n * n) as f32;
+    for j in 0..n {
+        for i in 0..n {
+            let x = px as f32 + (i as f32 + 0.5) / n as f32;
+            let y = py as f32 + (j as f32 + 0.5) / n as f32;
+            let (o, d) = camera.ray(x, y, width, height);
+            match tracer.trace_color(scene, o, d) {
+                Ok(t) => {
+                    out.color += t.color * inv;
                     out.counters.add(&t.counters);
                 }
                 Err(_) => out.failed += 1,

@@ -555,6 +555,15 @@ pub struct Trace {
     pub counters: Counters,
 }
 
+/// The result of [`Tracer::trace_color`]: a ray's color without the per-term breakdowns.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ColorTrace {
+    /// The ray's color, identical to [`Trace::color`].
+    pub color: Rgb,
+    /// What the trace did, identical to [`Trace::counters`].
+    pub counters: Counters,
+}
+
 /// Where a node sits relative to the root, for [`Trace::first_hit`].
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Branch {
@@ -602,6 +611,9 @@ impl<'a> Media<'a> {
 
 struct Acc {
     color: Rgb,
+    /// Whether to keep the per-term breakdowns (`terms`, `first_hit`, `background`):
+    /// [`Tracer::trace`] does, [`Tracer::trace_color`] does not.
+    passes: bool,
     terms: Terms,
     first_hit: Terms,
     background: Rgb,
@@ -610,9 +622,24 @@ struct Acc {
 }
 
 impl Acc {
+    fn new(passes: bool) -> Self {
+        Self {
+            color: Rgb::BLACK,
+            passes,
+            terms: Terms::default(),
+            first_hit: Terms::default(),
+            background: Rgb::BLACK,
+            counters: Counters::default(),
+            error: None,
+        }
+    }
+
     /// Adds radiance `c` brought back by a ray of `kind` that did not hit (escaped or cut).
     fn add_leaf(&mut self, kind: RayKind, branch: Branch, c: Rgb) {
         self.color += c;
+        if !self.passes {
+            return;
+        }
         match kind {
             RayKind::Primary => self.background += c,
             RayKind::Reflection => self.terms.specular_reflection_surfaces += c,
@@ -693,20 +720,59 @@ impl<Sh: Shader> Tracer<Sh> {
         direction: Vec3,
         recorder: &mut R,
     ) -> Result<Trace, TraceError> {
+        let acc = self.run(scene, origin, direction, true, recorder)?;
+        Ok(Trace {
+            color: acc.color,
+            terms: acc.terms,
+            first_hit: acc.first_hit,
+            background: acc.background,
+            counters: acc.counters,
+        })
+    }
+
+    /// Traces the tree of the primary ray from `origin` in `direction` (normalized here) for
+    /// its color alone: the same tree, the same rays and the same color, bit for bit, as
+    /// [`Tracer::trace`], without the six-term breakdowns ([`Trace::terms`],
+    /// [`Trace::first_hit`]). For a host that writes no render passes: on the diffuse scene,
+    /// where the tree is one node and its shadow rays, the breakdowns are about a tenth of
+    /// the work.
+    ///
+    /// # Errors
+    /// As [`Tracer::trace`].
+    pub fn trace_color<S: Scene + ?Sized>(
+        &self,
+        scene: &S,
+        origin: Vec3,
+        direction: Vec3,
+    ) -> Result<ColorTrace, TraceError> {
+        let acc = self.run(
+            scene,
+            origin,
+            direction,
+            false,
+            &mut crate::record::NoRecord,
+        )?;
+        Ok(ColorTrace {
+            color: acc.color,
+            counters: acc.counters,
+        })
+    }
+
+    fn run<S: Scene + ?Sized, R: Recorder>(
+        &self,
+        scene: &S,
+        origin: Vec3,
+        direction: Vec3,
+        passes: bool,
+        recorder: &mut R,
+    ) -> Result<Acc, TraceError> {
         let Some(direction) = crate::optics::normalize(direction) else {
             return Err(TraceError::InvalidRay);
         };
         if !origin.is_finite() {
             return Err(TraceError::InvalidRay);
         }
-        let mut acc = Acc {
-            color: Rgb::BLACK,
-            terms: Terms::default(),
-            first_hit: Terms::default(),
-            background: Rgb::BLACK,
-            counters: Counters::default(),
-            error: None,
-        };
+        let mut acc = Acc::new(passes);
         let node = Node {
             ray: Ray::new(origin, direction),
             kind: RayKind::Primary,
@@ -718,16 +784,10 @@ impl<Sh: Shader> Tracer<Sh> {
             parent: None,
         };
         self.trace_node(scene, &node, &mut acc, recorder);
-        if let Some(e) = acc.error {
-            return Err(e);
+        match acc.error {
+            Some(e) => Err(e),
+            None => Ok(acc),
         }
-        Ok(Trace {
-            color: acc.color,
-            terms: acc.terms,
-            first_hit: acc.first_hit,
-            background: acc.background,
-            counters: acc.counters,
-        })
     }
 
     /// Returns what a cut branch returns (before its weight).
@@ -876,11 +936,13 @@ impl<Sh: Shader> Tracer<Sh> {
         let weighted = local.scaled(w);
         let lc = weighted.total();
         acc.color += lc;
-        acc.terms.accumulate(&weighted);
-        match node.branch {
-            Branch::Root => acc.first_hit.accumulate(&weighted),
-            Branch::Reflected => acc.first_hit.specular_reflection_surfaces += lc,
-            Branch::Transmitted => acc.first_hit.specular_transmission_surfaces += lc,
+        if acc.passes {
+            acc.terms.accumulate(&weighted);
+            match node.branch {
+                Branch::Root => acc.first_hit.accumulate(&weighted),
+                Branch::Reflected => acc.first_hit.specular_reflection_surfaces += lc,
+                Branch::Transmitted => acc.first_hit.specular_transmission_surfaces += lc,
+            }
         }
         if R::ENABLED {
             rec.update(id, |t| {

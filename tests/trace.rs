@@ -621,3 +621,57 @@ fn deeply_nested_media_are_all_tracked() {
     );
     assert!(a.dot(dir) < 0.9999, "the outer surface did refract: {a}");
 }
+
+#[test]
+fn color_only_traces_are_the_full_traces_bit_for_bit() {
+    // trace_color skips the six-term breakdowns, nothing else: same color and counters, in
+    // every scene kind (mirrors and glass, nested dielectrics and TIR, diffuse only), with ε
+    // cuts, depth cuts and every bottom.
+    for (name, (scene, cam)) in [
+        ("default", shapes::default_scene(1.0)),
+        ("glass", shapes::glass_scene(1.0)),
+        ("diffuse", shapes::diffuse_scene(1.0)),
+    ] {
+        for (depth, eps, bottom) in [
+            (12, 1.0 / 1024.0, hall::Bottom::Black),
+            (3, 0.0, hall::Bottom::Background),
+            (32, 1.0 / 64.0, hall::Bottom::Ambient),
+        ] {
+            let tracer = Tracer::new(Settings {
+                max_depth: depth,
+                epsilon: eps,
+                bottom,
+                ..Settings::default()
+            })
+            .unwrap();
+            let (w, h) = (48, 36);
+            let mut nodes = 0;
+            for y in 0..h {
+                for x in 0..w {
+                    let full = shapes::render_pixel(&tracer, &scene, &cam, (x, y), (w, h), 4);
+                    let color =
+                        shapes::render_pixel_color(&tracer, &scene, &cam, (x, y), (w, h), 4);
+                    assert_eq!(full.color, color.color, "{name} {depth} {eps} ({x}, {y})");
+                    assert_eq!(full.counters, color.counters, "{name} ({x}, {y})");
+                    assert_eq!(full.failed, color.failed);
+                    nodes += full.counters.nodes;
+                }
+            }
+            // The trees were real ones: deep for glass, one node per sample when diffuse.
+            assert!(nodes > 4000, "{name}: {nodes} nodes");
+            let (o, d) = cam.ray(24.5, 18.5, w, h);
+            let t = tracer.trace(&scene, o, d).unwrap();
+            let c = tracer.trace_color(&scene, o, d).unwrap();
+            assert_eq!((t.color, t.counters), (c.color, c.counters));
+        }
+    }
+    // Bad rays are rejected the same way.
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let (scene, _) = shapes::default_scene(1.0);
+    assert_eq!(
+        tracer
+            .trace_color(&scene, Vec3::ZERO, Vec3::ZERO)
+            .unwrap_err(),
+        tracer.trace(&scene, Vec3::ZERO, Vec3::ZERO).unwrap_err()
+    );
+}
