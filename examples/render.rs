@@ -127,6 +127,15 @@ fn sibling(out: &Path, suffix: &str) -> PathBuf {
     out.with_file_name(format!("{stem}_{suffix}"))
 }
 
+/// Renders every pixel of a `w` × `h` image, rows in parallel, in row-major order.
+fn par_pixels<T: Send>(w: u32, h: u32, f: impl Fn(u32, u32) -> T + Sync) -> Vec<T> {
+    (0..h)
+        .into_par_iter()
+        .flat_map_iter(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| f(x, y))
+        .collect()
+}
+
 fn run<Sh: Shader>(a: &Args, tracer: Tracer<Sh>) -> Result<(), String> {
     let (scene, camera) = shapes::default_scene(a.scale);
     let (w, h) = (a.width, a.height);
@@ -134,15 +143,9 @@ fn run<Sh: Shader>(a: &Args, tracer: Tracer<Sh>) -> Result<(), String> {
     // Without passes, trace the color alone (the same image, bit for bit, without the cost of
     // the per-term breakdowns).
     let (pixels, passes): (Vec<PixelColor>, Option<Vec<PixelResult>>) = if a.passes {
-        let full: Vec<PixelResult> = (0..h)
-            .into_par_iter()
-            .flat_map_iter(|y| {
-                let (tracer, scene, camera) = (&tracer, &scene, &camera);
-                (0..w).map(move |x| {
-                    shapes::render_pixel(tracer, scene, camera, (x, y), (w, h), a.samples)
-                })
-            })
-            .collect();
+        let full = par_pixels(w, h, |x, y| {
+            shapes::render_pixel(&tracer, &scene, &camera, (x, y), (w, h), a.samples)
+        });
         let colors = full
             .iter()
             .map(|p| PixelColor {
@@ -153,15 +156,9 @@ fn run<Sh: Shader>(a: &Args, tracer: Tracer<Sh>) -> Result<(), String> {
             .collect();
         (colors, Some(full))
     } else {
-        let colors = (0..h)
-            .into_par_iter()
-            .flat_map_iter(|y| {
-                let (tracer, scene, camera) = (&tracer, &scene, &camera);
-                (0..w).map(move |x| {
-                    shapes::render_pixel_color(tracer, scene, camera, (x, y), (w, h), a.samples)
-                })
-            })
-            .collect();
+        let colors = par_pixels(w, h, |x, y| {
+            shapes::render_pixel_color(&tracer, &scene, &camera, (x, y), (w, h), a.samples)
+        });
         (colors, None)
     };
     let elapsed = start.elapsed().as_secs_f64();

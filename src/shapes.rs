@@ -462,38 +462,52 @@ pub fn grid_side(samples: u32) -> u32 {
     ((samples as f32).sqrt().round() as u32).max(1)
 }
 
-/// Traces pixel (`px`, `py`) of a `width` × `height` image with `samples` stratified samples
-/// (see [`grid_side`]).
+/// Traces `pixel` = (x, y) of an image of `size` = (width, height) pixels with `samples`
+/// stratified samples (see [`grid_side`]), and returns the means over the samples: color,
+/// tree-summed and first-hit terms, background, and the summed counters.
 pub fn render_pixel<S: Scene + ?Sized, Sh: Shader>(
     tracer: &Tracer<Sh>,
     scene: &S,
     camera: &Camera,
+    pixel: (u32, u32),
+    size: (u32, u32),
+    samples: u32,
+) -> PixelResult {
+    let mut out = PixelResult::default();
+    for_each_sample(camera, pixel, size, samples, |o, d, inv| {
+        match tracer.trace(scene, o, d) {
+            Ok(t) => {
+                out.color += t.color * inv;
+                out.terms.accumulate(&t.terms.scaled(Rgb::splat(inv)));
+                out.first_hit
+                    .accumulate(&t.first_hit.scaled(Rgb::splat(inv)));
+                out.background += t.background * inv;
+                out.counters.add(&t.counters);
+            }
+            Err(_) => out.failed += 1,
+        }
+    });
+    out
+}
+
+/// Calls `f(origin, direction, 1/n²)` for each sample of the pixel's n × n grid, in order.
+fn for_each_sample(
+    camera: &Camera,
     (px, py): (u32, u32),
     (width, height): (u32, u32),
     samples: u32,
-) -> PixelResult {
+    mut f: impl FnMut(Vec3, Vec3, f32),
+) {
     let n = grid_side(samples);
-    let mut out = PixelResult::default();
     let inv = 1.0 / (n * n) as f32;
     for j in 0..n {
         for i in 0..n {
             let x = px as f32 + (i as f32 + 0.5) / n as f32;
             let y = py as f32 + (j as f32 + 0.5) / n as f32;
             let (o, d) = camera.ray(x, y, width, height);
-            match tracer.trace(scene, o, d) {
-                Ok(t) => {
-                    out.color += t.color * inv;
-                    out.terms.accumulate(&t.terms.scaled(Rgb::splat(inv)));
-                    out.first_hit
-                        .accumulate(&t.first_hit.scaled(Rgb::splat(inv)));
-                    out.background += t.background * inv;
-                    out.counters.add(&t.counters);
-                }
-                Err(_) => out.failed += 1,
-            }
+            f(o, d, inv);
         }
     }
-    out
 }
 
 /// As [`render_pixel`], for the color alone: each sample is traced with
@@ -503,27 +517,20 @@ pub fn render_pixel_color<S: Scene + ?Sized, Sh: Shader>(
     tracer: &Tracer<Sh>,
     scene: &S,
     camera: &Camera,
-    (px, py): (u32, u32),
-    (width, height): (u32, u32),
+    pixel: (u32, u32),
+    size: (u32, u32),
     samples: u32,
 ) -> PixelColor {
-    let n = grid_side(samples);
     let mut out = PixelColor::default();
-    let inv = 1.0 / (n * n) as f32;
-    for j in 0..n {
-        for i in 0..n {
-            let x = px as f32 + (i as f32 + 0.5) / n as f32;
-            let y = py as f32 + (j as f32 + 0.5) / n as f32;
-            let (o, d) = camera.ray(x, y, width, height);
-            match tracer.trace_color(scene, o, d) {
-                Ok(t) => {
-                    out.color += t.color * inv;
-                    out.counters.add(&t.counters);
-                }
-                Err(_) => out.failed += 1,
+    for_each_sample(camera, pixel, size, samples, |o, d, inv| {
+        match tracer.trace_color(scene, o, d) {
+            Ok(t) => {
+                out.color += t.color * inv;
+                out.counters.add(&t.counters);
             }
+            Err(_) => out.failed += 1,
         }
-    }
+    });
     out
 }
 

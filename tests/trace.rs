@@ -517,16 +517,7 @@ fn nested_dielectrics_use_the_surrounding_medium() {
         .trace_with(&scene, Vec3::new(-5.0, 0.3, 0.0), Vec3::X, &mut tree)
         .unwrap();
     // Follow the chain of transmitted rays from the root: into water, into glass, out of glass.
-    let mut chain = Vec::new();
-    let mut at = 0;
-    while let Some(i) = tree
-        .nodes
-        .iter()
-        .position(|n| n.kind == RayKind::Transmission && n.parent == Some(at))
-    {
-        chain.push(&tree.nodes[i]);
-        at = i;
-    }
+    let chain = transmitted_chain(&tree);
     assert!(
         chain.len() >= 3,
         "{} transmitted rays in the chain",
