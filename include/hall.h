@@ -424,6 +424,11 @@ typedef struct hall_settings {
   float outside_ior;
   // Attenuation of the outside medium.
   struct hall_attenuation outside_attenuation;
+  // 1 (the default): also compute the result's `terms`, `first_hit` and `background`.
+  // 0: the color and counters alone, for a host that writes no render passes (the same
+  // tree and the same color, bit for bit, with less work per node); those three fields are
+  // then zero. Any other value is `HALL_STATUS_INVALID_ARGUMENT`.
+  uint32_t terms;
 } hall_settings;
 
 // A ray: origin + t·direction for t in (0, t_max). `direction` is unit length when hall passes
@@ -541,14 +546,17 @@ typedef struct hall_counters {
 
 // The result of tracing one ray.
 typedef struct hall_trace_result {
-  // The ray's color (linear RGB): the sum of `terms` plus `background`.
+  // The ray's color (linear RGB): the sum of `terms` plus `background` (when the settings'
+  // `terms` is 1; with 0 those are zero and the color is the same).
   struct hall_rgb color;
-  // The six terms summed over the tree, each node's weighted by its path.
+  // The six terms summed over the tree, each node's weighted by its path (zero when the
+  // settings' `terms` is 0).
   struct hall_terms terms;
   // The six terms of the equation at the first hit (the subtrees as the two
-  // from-other-surfaces terms).
+  // from-other-surfaces terms); zero when the settings' `terms` is 0.
   struct hall_terms first_hit;
-  // Background seen directly by a primary ray that hit nothing.
+  // Background seen directly by a primary ray that hit nothing; zero when the settings'
+  // `terms` is 0.
   struct hall_rgb background;
   // What the trace did.
   struct hall_counters counters;
@@ -703,7 +711,7 @@ hall_status hall_shade_local(const struct hall_material *m,
                              struct hall_terms *out);
 
 // Returns the default settings: depth 12, ε = 1/1024, robust offsets (fixed distance 1e-4 if
-// selected), black at the bottom, the Hall shader, air outside.
+// selected), black at the bottom, the Hall shader, air outside, the six terms computed.
 struct hall_settings hall_settings_default(void);
 
 // Traces the ray tree of one primary ray through the host's scene and writes the result.

@@ -290,22 +290,26 @@ fn any_settings() -> impl Strategy<Value = hall_settings> {
         small_enum(),
         small_enum(),
         any_f32(),
+        small_enum(),
     )
-        .prop_map(|(max_depth, epsilon, offset, fixed, bottom, shader, ior)| {
-            let mut s = hall_settings_default();
-            s.max_depth = max_depth;
-            if epsilon.is_nan() || epsilon > 0.5 {
-                s.epsilon = epsilon;
-            }
-            s.offset = offset % 3;
-            s.fixed_offset = fixed;
-            s.bottom = bottom % 4;
-            s.shader = shader % 3;
-            if ior < 0.0 || ior.is_nan() {
-                s.outside_ior = ior;
-            }
-            s
-        })
+        .prop_map(
+            |(max_depth, epsilon, offset, fixed, bottom, shader, ior, terms)| {
+                let mut s = hall_settings_default();
+                s.max_depth = max_depth;
+                if epsilon.is_nan() || epsilon > 0.5 {
+                    s.epsilon = epsilon;
+                }
+                s.offset = offset % 3;
+                s.fixed_offset = fixed;
+                s.bottom = bottom % 4;
+                s.shader = shader % 3;
+                if ior < 0.0 || ior.is_nan() {
+                    s.outside_ior = ior;
+                }
+                s.terms = terms % 3;
+                s
+            },
+        )
 }
 
 proptest! {

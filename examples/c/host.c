@@ -508,6 +508,9 @@ int main(int argc, char **argv) {
     double t0, seconds;
     int status = EXIT_FAILURE;
 
+    /* The image needs the color alone, not the six terms apart. */
+    settings.terms = 0;
+
     if (argc != 2 && argc != 5) {
         fprintf(stderr, "usage: %s OUT.ppm [WIDTH HEIGHT SAMPLES]  (default 1024 768 4)\n",
                 argv[0]);

@@ -23,7 +23,7 @@ static_assert(sizeof(hall_material) == 156, "hall_material");
 static_assert(sizeof(hall_light) == 32, "hall_light");
 static_assert(sizeof(hall_ray) == 28, "hall_ray");
 static_assert(sizeof(hall_hit) == 48, "hall_hit");
-static_assert(sizeof(hall_settings) == 44, "hall_settings");
+static_assert(sizeof(hall_settings) == 48, "hall_settings");
 static_assert(sizeof(hall_counters) == 72, "hall_counters");
 static_assert(sizeof(hall_trace_result) == 272, "hall_trace_result");
 static_assert(sizeof(hall_terms) == 84, "hall_terms");
@@ -261,6 +261,20 @@ void tracing() {
     CHECK(hall_trace(&settings, &scene, &up, &miss) == HALL_STATUS_OK);
     CHECK(near(miss.color, {0.2f, 0.3f, 0.5f}) && near(miss.background, {0.2f, 0.3f, 0.5f}));
     CHECK(miss.counters.nodes == 0);
+
+    // Without the six terms: the same color and counters, bit for bit, and zero terms.
+    hall_settings color_only = settings;
+    CHECK(settings.terms == 1);
+    color_only.terms = 0;
+    for (const hall_ray& r : {ray, up}) {
+        hall_trace_result full{}, bare{};
+        CHECK(hall_trace(&settings, &scene, &r, &full) == HALL_STATUS_OK);
+        CHECK(hall_trace(&color_only, &scene, &r, &bare) == HALL_STATUS_OK);
+        CHECK(std::memcmp(&full.color, &bare.color, sizeof full.color) == 0);
+        CHECK(std::memcmp(&full.counters, &bare.counters, sizeof full.counters) == 0);
+        CHECK(bare.terms.total.r == 0.0f && bare.first_hit.total.g == 0.0f);
+        CHECK(bare.background.b == 0.0f);
+    }
 
     // The lecture's Phong shader traces too.
     hall_settings phong = settings;

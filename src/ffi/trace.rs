@@ -169,6 +169,11 @@ pub struct hall_settings {
     pub outside_ior: f32,
     /// Attenuation of the outside medium.
     pub outside_attenuation: hall_attenuation,
+    /// 1 (the default): also compute the result's `terms`, `first_hit` and `background`.
+    /// 0: the color and counters alone, for a host that writes no render passes (the same
+    /// tree and the same color, bit for bit, with less work per node); those three fields are
+    /// then zero. Any other value is `HALL_STATUS_INVALID_ARGUMENT`.
+    pub terms: u32,
 }
 
 /// What a trace did.
@@ -218,14 +223,17 @@ impl From<&Counters> for hall_counters {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct hall_trace_result {
-    /// The ray's color (linear RGB): the sum of `terms` plus `background`.
+    /// The ray's color (linear RGB): the sum of `terms` plus `background` (when the settings'
+    /// `terms` is 1; with 0 those are zero and the color is the same).
     pub color: hall_rgb,
-    /// The six terms summed over the tree, each node's weighted by its path.
+    /// The six terms summed over the tree, each node's weighted by its path (zero when the
+    /// settings' `terms` is 0).
     pub terms: hall_terms,
     /// The six terms of the equation at the first hit (the subtrees as the two
-    /// from-other-surfaces terms).
+    /// from-other-surfaces terms); zero when the settings' `terms` is 0.
     pub first_hit: hall_terms,
-    /// Background seen directly by a primary ray that hit nothing.
+    /// Background seen directly by a primary ray that hit nothing; zero when the settings'
+    /// `terms` is 0.
     pub background: hall_rgb,
     /// What the trace did.
     pub counters: hall_counters,
@@ -234,7 +242,7 @@ pub struct hall_trace_result {
 }
 
 /// Returns the default settings: depth 12, ε = 1/1024, robust offsets (fixed distance 1e-4 if
-/// selected), black at the bottom, the Hall shader, air outside.
+/// selected), black at the bottom, the Hall shader, air outside, the six terms computed.
 #[unsafe(no_mangle)]
 pub extern "C" fn hall_settings_default() -> hall_settings {
     guard(hall_settings::default(), || {
@@ -248,12 +256,18 @@ pub extern "C" fn hall_settings_default() -> hall_settings {
             shader: hall_shader::Hall as u32,
             outside_ior: s.outside.ior,
             outside_attenuation: hall_attenuation::default(),
+            terms: 1,
         }
     })
 }
 
-fn settings_from(s: &hall_settings) -> Result<(Settings, hall_shader), hall_status> {
+fn settings_from(s: &hall_settings) -> Result<(Settings, hall_shader, bool), hall_status> {
     let bad = hall_status::InvalidArgument;
+    let terms = match s.terms {
+        0 => false,
+        1 => true,
+        _ => return Err(bad),
+    };
     let offset = match s.offset {
         0 => Offset::Robust,
         1 => Offset::Fixed(s.fixed_offset),
@@ -287,7 +301,7 @@ fn settings_from(s: &hall_settings) -> Result<(Settings, hall_shader), hall_stat
         },
     };
     settings.validate().map_err(|_| bad)?;
-    Ok((settings, shader))
+    Ok((settings, shader, terms))
 }
 
 /// Lights converted once per call, on the stack when there are few (no allocation for the
@@ -542,21 +556,28 @@ fn unit(n: hall_vec3) -> Option<Vec3> {
 }
 
 /// The two tracer monomorphizations, chosen by `hall_settings::shader`.
-enum AnyTracer {
+/// With `hall_settings::terms`: whether the six-term breakdowns are computed.
+struct AnyTracer {
+    tracer: Shaded,
+    terms: bool,
+}
+
+enum Shaded {
     Hall(Tracer<HallShader>),
     Phong(Tracer<PhongShader>),
 }
 
 impl AnyTracer {
     fn new(s: &hall_settings) -> Result<Self, hall_status> {
-        let (settings, shader) = settings_from(s)?;
+        let (settings, shader, terms) = settings_from(s)?;
         let map = |_: TraceError| hall_status::InvalidArgument;
-        Ok(match shader {
-            hall_shader::Hall => AnyTracer::Hall(Tracer::new(settings).map_err(map)?),
+        let tracer = match shader {
+            hall_shader::Hall => Shaded::Hall(Tracer::new(settings).map_err(map)?),
             hall_shader::Phong => {
-                AnyTracer::Phong(Tracer::with_shader(settings, PhongShader).map_err(map)?)
+                Shaded::Phong(Tracer::with_shader(settings, PhongShader).map_err(map)?)
             }
-        })
+        };
+        Ok(Self { tracer, terms })
     }
 
     /// Traces `ray` and, on success, writes its result to `*out` (nothing is written on
@@ -570,9 +591,9 @@ impl AnyTracer {
         ray: &hall_ray,
         out: *mut hall_trace_result,
     ) -> Result<(), hall_status> {
-        let tr = match self {
-            AnyTracer::Hall(t) => trace_with(t, scene, ray),
-            AnyTracer::Phong(t) => trace_with(t, scene, ray),
+        let tr = match &self.tracer {
+            Shaded::Hall(t) => trace_with(t, scene, ray, self.terms),
+            Shaded::Phong(t) => trace_with(t, scene, ray, self.terms),
         }?;
         // Field by field, straight from the trace into the caller's memory: building the
         // 272-byte struct and moving it through a `Result` cost two copies per ray, a fifth of
@@ -591,13 +612,25 @@ impl AnyTracer {
     }
 }
 
+/// Traces `ray`; without `terms`, for its color alone (the terms, first-hit terms and
+/// background of the result are then zero).
 fn trace_with<Sh: Shader>(
     t: &Tracer<Sh>,
     scene: &CScene<'_>,
     ray: &hall_ray,
+    terms: bool,
 ) -> Result<trace::Trace, hall_status> {
     scene.error.set(None);
-    let r = t.trace(scene, ray.origin.into(), ray.direction.into());
+    let (o, d) = (ray.origin.into(), ray.direction.into());
+    let r = if terms {
+        t.trace(scene, o, d)
+    } else {
+        t.trace_color(scene, o, d).map(|c| trace::Trace {
+            color: c.color,
+            counters: c.counters,
+            ..trace::Trace::default()
+        })
+    };
     if let Some(e) = scene.error.get() {
         return Err(e);
     }
@@ -759,7 +792,7 @@ pub unsafe extern "C" fn hall_shadow_filter(
 const _: () = {
     assert!(size_of::<hall_ray>() == 28);
     assert!(size_of::<hall_hit>() == 48);
-    assert!(size_of::<hall_settings>() == 44);
+    assert!(size_of::<hall_settings>() == 48);
     assert!(size_of::<hall_counters>() == 72 && align_of::<hall_counters>() == 8);
     assert!(size_of::<hall_trace_result>() == 272);
 };

@@ -28,7 +28,7 @@ STATIC_ASSERT(sizeof(hall_material) == 156, material);
 STATIC_ASSERT(sizeof(hall_light) == 32, light);
 STATIC_ASSERT(sizeof(hall_ray) == 28, ray);
 STATIC_ASSERT(sizeof(hall_hit) == 48, hit);
-STATIC_ASSERT(sizeof(hall_settings) == 44, settings);
+STATIC_ASSERT(sizeof(hall_settings) == 48, settings);
 STATIC_ASSERT(sizeof(hall_counters) == 72, counters);
 STATIC_ASSERT(sizeof(hall_trace_result) == 272, trace_result);
 STATIC_ASSERT(sizeof(hall_terms) == 84, terms);
@@ -737,6 +737,9 @@ static void trace_arguments(void) {
     CHECK_FAILS(out, hall_trace(&st, &f.scene, &ray, &out), HALL_STATUS_INVALID_ARGUMENT);
     st = f.settings;
     st.shader = 2;
+    CHECK_FAILS(out, hall_trace(&st, &f.scene, &ray, &out), HALL_STATUS_INVALID_ARGUMENT);
+    st = f.settings;
+    st.terms = 2;
     CHECK_FAILS(out, hall_trace(&st, &f.scene, &ray, &out), HALL_STATUS_INVALID_ARGUMENT);
     st = f.settings;
     st.outside_attenuation.kind = 3;
