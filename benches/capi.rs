@@ -11,6 +11,15 @@
 //! callback host: the same scene behind `&dyn Scene` with no inlining, so the gap between it and
 //! the C path is the boundary itself, and the gap between it and `rust_trace` what inlining the
 //! geometry into the tracer is worth.
+//!
+//! `boundary_mesh_per_pixel` repeats the pair behind a real BVH: the mesh showcase (Newell's
+//! teapot, the lathed vase, the floor; `examples/support`) over obvhs, its C callbacks reporting
+//! material indices from the host's own table as a C host does. There each query costs
+//! microseconds, not nanoseconds, and the boundary's fixed cost per callback is a few percent.
+
+#[allow(dead_code)]
+#[path = "../examples/support/mod.rs"]
+mod support;
 
 use core::ffi::c_void;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -19,6 +28,7 @@ use hall::shapes::{self, Camera, ListScene};
 use hall::{Material, Offset, Ray, Scene, Settings, Tracer, Vec3, fresnel, optics};
 use std::hint::black_box;
 use std::time::Duration;
+use support::mesh::MeshScene;
 
 const W: u32 = 320;
 const H: u32 = 240;
@@ -161,6 +171,34 @@ impl Scene for Opaque<'_> {
     }
 }
 
+/// The lights as the C ABI takes them.
+fn c_lights(lights: &[hall::Light]) -> Vec<hall_light> {
+    lights
+        .iter()
+        .map(|l| match *l {
+            hall::Light::Point {
+                position,
+                intensity,
+                ..
+            } => hall_light {
+                kind: 0,
+                vector: position.into(),
+                intensity: intensity.into(),
+                falloff: 0,
+            },
+            hall::Light::Directional {
+                direction,
+                intensity,
+            } => hall_light {
+                kind: 1,
+                vector: direction.into(),
+                intensity: intensity.into(),
+                falloff: 0,
+            },
+        })
+        .collect()
+}
+
 fn pixels() -> Vec<(u32, u32)> {
     (0..12)
         .flat_map(|j| (0..16).map(move |i| (i * W / 16 + 7, j * H / 12 + 5)))
@@ -186,32 +224,7 @@ fn trees(c: &mut Criterion) {
     );
     let host = Host { scene, table, keys };
     let c_materials: Vec<hall_material> = host.table.iter().map(hall_material::from).collect();
-    let c_lights: Vec<hall_light> = host
-        .scene
-        .lights
-        .iter()
-        .map(|l| match *l {
-            hall::Light::Point {
-                position,
-                intensity,
-                ..
-            } => hall_light {
-                kind: 0,
-                vector: position.into(),
-                intensity: intensity.into(),
-                falloff: 0,
-            },
-            hall::Light::Directional {
-                direction,
-                intensity,
-            } => hall_light {
-                kind: 1,
-                vector: direction.into(),
-                intensity: intensity.into(),
-                falloff: 0,
-            },
-        })
-        .collect();
+    let c_lights = c_lights(&host.scene.lights);
     let c_scene = hall_scene {
         user_data: &host as *const Host as *mut c_void,
         intersect: Some(host_intersect),
@@ -322,9 +335,158 @@ fn trees(c: &mut Criterion) {
     g.finish();
 }
 
+// ---------------------------------------------------------------------------------------------
+// The same comparison behind a real BVH: the mesh showcase (teapot, vase, floor) over obvhs.
+
+/// The mesh scene behind C callbacks, reporting material indices as a C host does.
+struct MeshHost {
+    scene: MeshScene,
+}
+
+unsafe extern "C" fn mesh_intersect(
+    user: *mut c_void,
+    ray: *const hall_ray,
+    hit: *mut hall_hit,
+) -> i32 {
+    // SAFETY: `user` is the MeshHost the bench passed; `ray` and `hit` are valid during the call.
+    let (host, ray) = unsafe { (&*(user as *const MeshHost), &*ray) };
+    match host.scene.intersect_indexed(&to_ray(ray)) {
+        Some((t, sp, material)) => {
+            let out = hall_hit {
+                t,
+                point: sp.point.into(),
+                geometric_normal: sp.geometric_normal.into(),
+                shading_normal: sp.shading_normal.into(),
+                material,
+                error: sp.error,
+            };
+            // SAFETY: valid during the call.
+            unsafe { hit.write(out) };
+            1
+        }
+        None => 0,
+    }
+}
+
+unsafe extern "C" fn mesh_occlusion(
+    user: *mut c_void,
+    ray: *const hall_ray,
+    t: *mut hall_rgb,
+) -> i32 {
+    // SAFETY: as above.
+    let (host, ray) = unsafe { (&*(user as *const MeshHost), &*ray) };
+    let tr = host.scene.occlusion(&to_ray(ray), Offset::Robust);
+    // SAFETY: valid during the call.
+    unsafe { t.write(tr.into()) };
+    0
+}
+
+unsafe extern "C" fn mesh_background(user: *mut c_void, d: hall_vec3, out: *mut hall_rgb) {
+    // SAFETY: as above.
+    let host = unsafe { &*(user as *const MeshHost) };
+    // SAFETY: valid during the call.
+    unsafe { out.write(host.scene.background(d.into()).into()) };
+}
+
+fn mesh_trees(c: &mut Criterion) {
+    let (scene, cam) = support::scene::showcase();
+    let host = MeshHost { scene };
+    let table: Vec<hall_material> = host
+        .scene
+        .material_table()
+        .iter()
+        .map(hall_material::from)
+        .collect();
+    let lights = c_lights(&host.scene.lights);
+    let c_scene = hall_scene {
+        user_data: &host as *const MeshHost as *mut c_void,
+        intersect: Some(mesh_intersect),
+        occlusion: Some(mesh_occlusion),
+        background_fn: Some(mesh_background),
+        materials: table.as_ptr(),
+        material_count: table.len(),
+        lights: lights.as_ptr(),
+        light_count: lights.len(),
+        ambient: host.scene.ambient.into(),
+        background: hall_rgb::default(),
+    };
+    let settings = hall_settings_default();
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let rays: Vec<hall_ray> = pixels()
+        .iter()
+        .map(|&(x, y)| {
+            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
+            hall_ray {
+                origin: o.into(),
+                direction: d.into(),
+                t_max: f32::INFINITY,
+            }
+        })
+        .collect();
+    // The two paths must agree ray for ray (a degenerate triangle fails both the same way).
+    let mut results = vec![hall_trace_result::default(); rays.len()];
+    // SAFETY: `rays` and `results` hold the same number of elements.
+    unsafe {
+        hall_trace_batch(
+            &settings,
+            &c_scene,
+            rays.as_ptr(),
+            rays.len(),
+            results.as_mut_ptr(),
+        )
+    };
+    for (r, out) in rays.iter().zip(&results) {
+        match tracer.trace(&host.scene, r.origin.into(), r.direction.into()) {
+            Ok(a) => {
+                assert_eq!(out.status, hall_status::Ok, "ray {r:?}");
+                let d = (a.color.r - out.color.r).abs()
+                    + (a.color.g - out.color.g).abs()
+                    + (a.color.b - out.color.b).abs();
+                assert!(
+                    d <= 1e-4,
+                    "ray {r:?}: rust {:?}, c {:?}",
+                    a.color,
+                    out.color
+                );
+            }
+            Err(_) => assert_eq!(out.status, hall_status::InvalidHit, "ray {r:?}"),
+        }
+    }
+
+    let mut g = c.benchmark_group("boundary_mesh_per_pixel");
+    g.throughput(Throughput::Elements(rays.len() as u64));
+    g.bench_function("rust_trace", |b| {
+        b.iter(|| {
+            rays.iter()
+                .map(|r| {
+                    tracer
+                        .trace(black_box(&host.scene), r.origin.into(), r.direction.into())
+                        .map_or(0.0, |t| t.color.r)
+                })
+                .sum::<f32>()
+        })
+    });
+    g.bench_function("c_hall_trace_batch", |b| {
+        b.iter(|| {
+            // SAFETY: `rays` and `results` hold the same number of elements.
+            unsafe {
+                hall_trace_batch(
+                    &settings,
+                    black_box(&c_scene),
+                    rays.as_ptr(),
+                    rays.len(),
+                    results.as_mut_ptr(),
+                )
+            };
+            results[0].color.r
+        })
+    });
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = config();
-    targets = helpers, trees
+    targets = helpers, trees, mesh_trees
 }
 criterion_main!(benches);

@@ -259,15 +259,47 @@ impl MeshScene {
     }
 }
 
+impl MeshScene {
+    /// The closest hit as a C host reports it: distance, the raw surface point, and the index
+    /// into the flat material table of [`MeshScene::material_table`] (each mesh's materials in
+    /// order, the checker's two side by side), rather than a copy of the material.
+    pub fn intersect_indexed(&self, ray: &Ray) -> Option<(f32, SurfacePoint, u32)> {
+        let hit = self.closest(ray)?;
+        let (mi, _) = self.prims[hit.primitive_id as usize];
+        let (mesh, p, n) = self.vertices(hit.primitive_id as usize);
+        let sp = surface_point(p, n, ray.origin, ray.direction);
+        let base: usize = self.meshes[..mi as usize]
+            .iter()
+            .map(|m| match m.surface {
+                MeshSurface::Uniform(_) => 1,
+                MeshSurface::Checker { .. } => 2,
+            })
+            .sum();
+        Some((hit.t, sp, (base + mesh.surface.index(sp.point)) as u32))
+    }
+
+    /// The closest triangle hit along `ray`, if any.
+    fn closest(&self, ray: &Ray) -> Option<RayHit> {
+        let mut hit = RayHit::none();
+        self.bvh
+            .ray_traverse(Self::bvh_ray(ray), &mut hit, |r, id| self.tri_t(r, id))
+            .then_some(hit)
+    }
+
+    /// The materials that [`MeshScene::intersect_indexed`] indexes.
+    pub fn material_table(&self) -> Vec<Material> {
+        let mut table = Vec::new();
+        for m in &self.meshes {
+            let mut s = m.surface;
+            s.map(|mat| table.push(*mat));
+        }
+        table
+    }
+}
+
 impl Scene for MeshScene {
     fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        let mut hit = RayHit::none();
-        if !self
-            .bvh
-            .ray_traverse(Self::bvh_ray(ray), &mut hit, |r, id| self.tri_t(r, id))
-        {
-            return None;
-        }
+        let hit = self.closest(ray)?;
         let (mesh, p, n) = self.vertices(hit.primitive_id as usize);
         let sp = surface_point(p, n, ray.origin, ray.direction);
         Some(Hit {
