@@ -127,7 +127,7 @@ impl Frame {
 }
 
 /// Renders a `width` × `height` frame of `scene` with `samples` stratified samples per pixel
-/// (`hall::shapes::render_pixel`), on the calling thread.
+/// (`hall::shapes::render_pixel_color`: the color alone), on the calling thread.
 pub fn render<S: Scene>(
     tracer: &Tracer,
     scene: &S,
@@ -142,7 +142,14 @@ pub fn render<S: Scene>(
     let start = Instant::now();
     for y in 0..height {
         for x in 0..width {
-            let p = shapes::render_pixel(tracer, &timed, camera, (x, y), (width, height), samples);
+            let p = shapes::render_pixel_color(
+                tracer,
+                &timed,
+                camera,
+                (x, y),
+                (width, height),
+                samples,
+            );
             counters.add(&p.counters);
             failed += u64::from(p.failed);
             pixels.push(p.color);
