@@ -38,7 +38,9 @@
 //! **Work follows need.** No shadow ray toward a light that could not contribute (behind an
 //! opaque surface, or when the material has no term that light would feed), no reflected ray
 //! when the reflected weight is zero, no transmitted ray for a material that cannot transmit or
-//! under total internal reflection, and no term evaluated whose coefficient is zero.
+//! under total internal reflection, and no term evaluated whose coefficient is zero. A host
+//! that writes no render passes calls [`Tracer::trace_color`], which skips the six-term
+//! breakdowns and returns the same color bit for bit.
 //!
 //! **Cost.** The evaluator allocates nothing per ray (unless a tree is being recorded), uses
 //! static dispatch throughout, and is `Sync`: one tracer can serve every thread.
