@@ -332,6 +332,40 @@ fn trees(c: &mut Criterion) {
             results[0].color.r
         })
     });
+    // The color alone on both sides: `trace_color` and `terms = 0`.
+    g.bench_function("rust_trace_color", |b| {
+        b.iter(|| {
+            rays.iter()
+                .map(|r| {
+                    tracer
+                        .trace_color(black_box(&host.scene), r.origin.into(), r.direction.into())
+                        .unwrap()
+                        .color
+                        .r
+                })
+                .sum::<f32>()
+        })
+    });
+    let color_only = hall_settings {
+        terms: 0,
+        ..settings
+    };
+    g.bench_function("c_hall_trace_batch_color", |b| {
+        let mut results = vec![hall_trace_result::default(); rays.len()];
+        b.iter(|| {
+            // SAFETY: `rays` and `results` hold the same number of elements.
+            unsafe {
+                hall_trace_batch(
+                    &color_only,
+                    black_box(&c_scene),
+                    rays.as_ptr(),
+                    rays.len(),
+                    results.as_mut_ptr(),
+                )
+            };
+            results[0].color.r
+        })
+    });
     g.finish();
 }
 

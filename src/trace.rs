@@ -735,9 +735,11 @@ impl<Sh: Shader> Tracer<Sh> {
     /// Traces the tree of the primary ray from `origin` in `direction` (normalized here) for
     /// its color alone: the same tree, the same rays and the same color, bit for bit, as
     /// [`Tracer::trace`], without the six-term breakdowns ([`Trace::terms`],
-    /// [`Trace::first_hit`]). For a host that writes no render passes: on the diffuse scene,
-    /// where the tree is one node and its shadow rays, the breakdowns are about a tenth of
-    /// the work.
+    /// [`Trace::first_hit`]). For a host that writes no render passes. The breakdowns cost
+    /// 1–2 % of a trace (cachegrind, the 19,200 primary rays of a 160×120 view: 34.1 M → 33.5 M
+    /// instructions on the diffuse scene, 79.4 M → 78.3 M on the default one, 535 M → 530 M on
+    /// the glass one); [`crate::shapes::render_pixel_color`] saves more, 3–6 % per pixel, as it
+    /// also skips the per-pixel means of the terms.
     ///
     /// # Errors
     /// As [`Tracer::trace`].

@@ -171,7 +171,7 @@ pub struct hall_settings {
     pub outside_attenuation: hall_attenuation,
     /// 1 (the default): also compute the result's `terms`, `first_hit` and `background`.
     /// 0: the color and counters alone, for a host that writes no render passes (the same
-    /// tree and the same color, bit for bit, with less work per node); those three fields are
+    /// tree and the same color, bit for bit, with 1–2 % less work); those three fields are
     /// then zero. Any other value is `HALL_STATUS_INVALID_ARGUMENT`.
     pub terms: u32,
 }
