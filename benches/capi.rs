@@ -347,7 +347,7 @@ fn trees(c: &mut Criterion) {
         })
     });
     let color_only = hall_settings {
-        terms: 0,
+        color_only: 1,
         ..settings
     };
     g.bench_function("c_hall_trace_batch_color", |b| {

@@ -19,7 +19,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #define HALL_VERSION_MAJOR 0
-#define HALL_VERSION_MINOR 1
+#define HALL_VERSION_MINOR 2
 #define HALL_VERSION_PATCH 0
 
 /* The lecture's table of refractive indices (hall::ior in Rust). */
@@ -424,15 +424,17 @@ typedef struct hall_settings {
   float outside_ior;
   // Attenuation of the outside medium.
   struct hall_attenuation outside_attenuation;
-  // 1 (the default): also compute the result's `terms`, `first_hit` and `background`.
-  // 0: the color and counters alone, for a host that writes no render passes (the same
-  // tree and the same color, bit for bit, with 1–2 % less work); those three fields are
-  // then zero. Any other value is `HALL_STATUS_INVALID_ARGUMENT`.
-  uint32_t terms;
+  // 0 (the default, and what a zeroed struct holds): the result carries the six terms apart
+  // (`terms`, `first_hit`) and the `background`. 1: the color and counters alone, for a
+  // host that writes no render passes (the same tree and the same color, bit for bit, with
+  // 1–2 % less work); those three fields are then zero. Any other value is
+  // `HALL_STATUS_INVALID_ARGUMENT`.
+  uint32_t color_only;
 } hall_settings;
 
-// A ray: origin + t·direction for t in (0, t_max). `direction` is unit length when hall passes
-// a ray to a callback; a primary ray's direction is normalized by hall and its `t_max` ignored.
+// A ray: origin + t·direction for t in (0, t_max) (a hit reported at exactly t_max is
+// accepted too, see `hall_hit::t`). `direction` is unit length when hall passes a ray to a
+// callback; a primary ray's direction is normalized by hall and its `t_max` ignored.
 typedef struct hall_ray {
   // Where the ray starts (scene units).
   struct hall_vec3 origin;
@@ -546,22 +548,24 @@ typedef struct hall_counters {
 
 // The result of tracing one ray.
 typedef struct hall_trace_result {
-  // The ray's color (linear RGB): the sum of `terms` plus `background` (when the settings'
-  // `terms` is 1; with 0 those are zero and the color is the same).
+  // The ray's color (linear RGB): the sum of `terms` plus `background` (unless the settings
+  // asked for `color_only`: those are then zero, and the color is the same).
   struct hall_rgb color;
-  // The six terms summed over the tree, each node's weighted by its path (zero when the
-  // settings' `terms` is 0).
+  // The six terms summed over the tree, each node's weighted by its path (zero with
+  // `color_only`).
   struct hall_terms terms;
   // The six terms of the equation at the first hit (the subtrees as the two
-  // from-other-surfaces terms); zero when the settings' `terms` is 0.
+  // from-other-surfaces terms); zero with `color_only`.
   struct hall_terms first_hit;
-  // Background seen directly by a primary ray that hit nothing; zero when the settings'
-  // `terms` is 0.
+  // Background seen directly by a primary ray that hit nothing; zero with `color_only`.
   struct hall_rgb background;
   // What the trace did.
   struct hall_counters counters;
   // This ray's status (in a batch; `HALL_STATUS_OK` from `hall_trace`).
   hall_status status;
+  // Always 0 (it names the struct's tail padding, so that every byte of a result is
+  // written and a host may compare or hash results whole).
+  uint32_t reserved;
 } hall_trace_result;
 
 #ifdef __cplusplus
@@ -711,7 +715,8 @@ hall_status hall_shade_local(const struct hall_material *m,
                              struct hall_terms *out);
 
 // Returns the default settings: depth 12, ε = 1/1024, robust offsets (fixed distance 1e-4 if
-// selected), black at the bottom, the Hall shader, air outside, the six terms computed.
+// selected), black at the bottom, the Hall shader, air outside, the six terms computed
+// (`color_only` 0).
 struct hall_settings hall_settings_default(void);
 
 // Traces the ray tree of one primary ray through the host's scene and writes the result.
@@ -729,7 +734,8 @@ struct hall_settings hall_settings_default(void);
 //
 // # Safety
 // Every pointer, and every pointer inside `*scene`, must be NULL or valid for the stated counts
-// for the duration of the call; the callbacks must follow their documented contracts.
+// for the duration of the call; `out` must not overlap any input; the callbacks must follow
+// their documented contracts.
 hall_status hall_trace(const struct hall_settings *settings,
                        const struct hall_scene *scene,
                        const struct hall_ray *ray,
@@ -751,7 +757,7 @@ hall_status hall_trace(const struct hall_settings *settings,
 //
 // # Safety
 // As `hall_trace`; `rays` and `results` must hold `count` elements (either may be NULL only
-// when `count` is 0).
+// when `count` is 0) and must not overlap.
 hall_status hall_trace_batch(const struct hall_settings *settings,
                              const struct hall_scene *scene,
                              const struct hall_ray *rays,

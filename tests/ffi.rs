@@ -306,7 +306,7 @@ fn any_settings() -> impl Strategy<Value = hall_settings> {
                 if ior < 0.0 || ior.is_nan() {
                     s.outside_ior = ior;
                 }
-                s.terms = terms % 3;
+                s.color_only = terms % 3;
                 s
             },
         )
@@ -338,7 +338,8 @@ proptest! {
             background: hall_rgb { r: 0.2, g: 0.3, b: 0.4 },
         };
         let primary = hall_ray { origin: hall_vec3 { x: origin.x, y: origin.y, z: 10.0 }, direction: dir, t_max: f32::INFINITY };
-        let sentinel = hall_trace_result { color: hall_rgb { r: 5.0, g: 5.0, b: 5.0 }, ..hall_trace_result::default() };
+        // The padding (`reserved`) starts as garbage: a written result has it 0.
+        let sentinel = hall_trace_result { color: hall_rgb { r: 5.0, g: 5.0, b: 5.0 }, reserved: 0xABAB_ABAB, ..hall_trace_result::default() };
         let mut out = sentinel;
         // SAFETY: every pointer is valid for the call.
         let st = unsafe { hall_trace(&settings, &scene, &primary, &mut out) };
@@ -346,6 +347,7 @@ proptest! {
             let c = out.color;
             prop_assert!(!c.r.is_nan() && !c.g.is_nan() && !c.b.is_nan(), "{out:?}");
             prop_assert!(out.counters.primary == 1);
+            prop_assert_eq!(out.reserved, 0);
         } else {
             prop_assert_eq!(out, sentinel);
             prop_assert!(st != hall_status::Panic);
@@ -367,6 +369,7 @@ proptest! {
                 prop_assert_eq!(results[1].status, st, "a ray's status in a batch is its status alone");
             }
             for r in &results {
+                prop_assert_eq!(r.reserved, 0, "every byte of every result is written");
                 if r.status != hall_status::Ok {
                     prop_assert_eq!(r.color, hall_rgb::default());
                 }

@@ -509,7 +509,7 @@ int main(int argc, char **argv) {
     int status = EXIT_FAILURE;
 
     /* The image needs the color alone, not the six terms apart. */
-    settings.terms = 0;
+    settings.color_only = 1;
 
     if (argc != 2 && argc != 5) {
         fprintf(stderr, "usage: %s OUT.ppm [WIDTH HEIGHT SAMPLES]  (default 1024 768 4)\n",

@@ -264,8 +264,8 @@ void tracing() {
 
     // Without the six terms: the same color and counters, bit for bit, and zero terms.
     hall_settings color_only = settings;
-    CHECK(settings.terms == 1);
-    color_only.terms = 0;
+    CHECK(settings.color_only == 0);
+    color_only.color_only = 1;
     for (const hall_ray& r : {ray, up}) {
         hall_trace_result full{}, bare{};
         CHECK(hall_trace(&settings, &scene, &r, &full) == HALL_STATUS_OK);

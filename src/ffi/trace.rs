@@ -17,8 +17,9 @@ use core::cell::Cell;
 use core::ffi::c_void;
 use glam::Vec3;
 
-/// A ray: origin + t·direction for t in (0, t_max). `direction` is unit length when hall passes
-/// a ray to a callback; a primary ray's direction is normalized by hall and its `t_max` ignored.
+/// A ray: origin + t·direction for t in (0, t_max) (a hit reported at exactly t_max is
+/// accepted too, see `hall_hit::t`). `direction` is unit length when hall passes a ray to a
+/// callback; a primary ray's direction is normalized by hall and its `t_max` ignored.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct hall_ray {
@@ -169,11 +170,12 @@ pub struct hall_settings {
     pub outside_ior: f32,
     /// Attenuation of the outside medium.
     pub outside_attenuation: hall_attenuation,
-    /// 1 (the default): also compute the result's `terms`, `first_hit` and `background`.
-    /// 0: the color and counters alone, for a host that writes no render passes (the same
-    /// tree and the same color, bit for bit, with 1–2 % less work); those three fields are
-    /// then zero. Any other value is `HALL_STATUS_INVALID_ARGUMENT`.
-    pub terms: u32,
+    /// 0 (the default, and what a zeroed struct holds): the result carries the six terms apart
+    /// (`terms`, `first_hit`) and the `background`. 1: the color and counters alone, for a
+    /// host that writes no render passes (the same tree and the same color, bit for bit, with
+    /// 1–2 % less work); those three fields are then zero. Any other value is
+    /// `HALL_STATUS_INVALID_ARGUMENT`.
+    pub color_only: u32,
 }
 
 /// What a trace did.
@@ -223,26 +225,29 @@ impl From<&Counters> for hall_counters {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct hall_trace_result {
-    /// The ray's color (linear RGB): the sum of `terms` plus `background` (when the settings'
-    /// `terms` is 1; with 0 those are zero and the color is the same).
+    /// The ray's color (linear RGB): the sum of `terms` plus `background` (unless the settings
+    /// asked for `color_only`: those are then zero, and the color is the same).
     pub color: hall_rgb,
-    /// The six terms summed over the tree, each node's weighted by its path (zero when the
-    /// settings' `terms` is 0).
+    /// The six terms summed over the tree, each node's weighted by its path (zero with
+    /// `color_only`).
     pub terms: hall_terms,
     /// The six terms of the equation at the first hit (the subtrees as the two
-    /// from-other-surfaces terms); zero when the settings' `terms` is 0.
+    /// from-other-surfaces terms); zero with `color_only`.
     pub first_hit: hall_terms,
-    /// Background seen directly by a primary ray that hit nothing; zero when the settings'
-    /// `terms` is 0.
+    /// Background seen directly by a primary ray that hit nothing; zero with `color_only`.
     pub background: hall_rgb,
     /// What the trace did.
     pub counters: hall_counters,
     /// This ray's status (in a batch; `HALL_STATUS_OK` from `hall_trace`).
     pub status: hall_status,
+    /// Always 0 (it names the struct's tail padding, so that every byte of a result is
+    /// written and a host may compare or hash results whole).
+    pub reserved: u32,
 }
 
 /// Returns the default settings: depth 12, ε = 1/1024, robust offsets (fixed distance 1e-4 if
-/// selected), black at the bottom, the Hall shader, air outside, the six terms computed.
+/// selected), black at the bottom, the Hall shader, air outside, the six terms computed
+/// (`color_only` 0).
 #[unsafe(no_mangle)]
 pub extern "C" fn hall_settings_default() -> hall_settings {
     guard(hall_settings::default(), || {
@@ -256,16 +261,16 @@ pub extern "C" fn hall_settings_default() -> hall_settings {
             shader: hall_shader::Hall as u32,
             outside_ior: s.outside.ior,
             outside_attenuation: hall_attenuation::default(),
-            terms: 1,
+            color_only: 0,
         }
     })
 }
 
 fn settings_from(s: &hall_settings) -> Result<(Settings, hall_shader, bool), hall_status> {
     let bad = hall_status::InvalidArgument;
-    let terms = match s.terms {
-        0 => false,
-        1 => true,
+    let terms = match s.color_only {
+        0 => true,
+        1 => false,
         _ => return Err(bad),
     };
     let offset = match s.offset {
@@ -556,7 +561,7 @@ fn unit(n: hall_vec3) -> Option<Vec3> {
 }
 
 /// The two tracer monomorphizations, chosen by `hall_settings::shader`.
-/// With `hall_settings::terms`: whether the six-term breakdowns are computed.
+/// With `!hall_settings::color_only`: whether the six-term breakdowns are computed.
 struct AnyTracer {
     tracer: Shaded,
     terms: bool,
@@ -597,39 +602,53 @@ impl AnyTracer {
         }?;
         // Field by field, straight from the trace into the caller's memory: building the
         // 272-byte struct and moving it through a `Result` cost two copies per ray, a fifth of
-        // what a batch spent at the boundary.
+        // what a batch spent at the boundary. Every byte is written, the padding included
+        // (`reserved`).
         // SAFETY: `out` is valid for writes (the caller's contract); each field is written
         // through a raw place, so no reference to uninitialized memory is made.
         unsafe {
-            (&raw mut (*out).color).write(tr.color.into());
-            (&raw mut (*out).terms).write((&tr.terms).into());
-            (&raw mut (*out).first_hit).write((&tr.first_hit).into());
-            (&raw mut (*out).background).write(tr.background.into());
-            (&raw mut (*out).counters).write((&tr.counters).into());
+            match tr {
+                Traced::Full(tr) => {
+                    (&raw mut (*out).color).write(tr.color.into());
+                    (&raw mut (*out).terms).write((&tr.terms).into());
+                    (&raw mut (*out).first_hit).write((&tr.first_hit).into());
+                    (&raw mut (*out).background).write(tr.background.into());
+                    (&raw mut (*out).counters).write((&tr.counters).into());
+                }
+                Traced::Color(c) => {
+                    (&raw mut (*out).color).write(c.color.into());
+                    (&raw mut (*out).terms).write(hall_terms::default());
+                    (&raw mut (*out).first_hit).write(hall_terms::default());
+                    (&raw mut (*out).background).write(hall_rgb::default());
+                    (&raw mut (*out).counters).write((&c.counters).into());
+                }
+            }
             (&raw mut (*out).status).write(hall_status::Ok);
+            (&raw mut (*out).reserved).write(0);
         }
         Ok(())
     }
 }
 
-/// Traces `ray`; without `terms`, for its color alone (the terms, first-hit terms and
-/// background of the result are then zero).
+/// What [`trace_with`] traced: the whole breakdown, or the color alone.
+enum Traced {
+    Full(trace::Trace),
+    Color(trace::ColorTrace),
+}
+
+/// Traces `ray`, for its six terms apart or (without `terms`) for its color alone.
 fn trace_with<Sh: Shader>(
     t: &Tracer<Sh>,
     scene: &CScene<'_>,
     ray: &hall_ray,
     terms: bool,
-) -> Result<trace::Trace, hall_status> {
+) -> Result<Traced, hall_status> {
     scene.error.set(None);
     let (o, d) = (ray.origin.into(), ray.direction.into());
     let r = if terms {
-        t.trace(scene, o, d)
+        t.trace(scene, o, d).map(Traced::Full)
     } else {
-        t.trace_color(scene, o, d).map(|c| trace::Trace {
-            color: c.color,
-            counters: c.counters,
-            ..trace::Trace::default()
-        })
+        t.trace_color(scene, o, d).map(Traced::Color)
     };
     if let Some(e) = scene.error.get() {
         return Err(e);
@@ -655,7 +674,8 @@ fn trace_with<Sh: Shader>(
 ///
 /// # Safety
 /// Every pointer, and every pointer inside `*scene`, must be NULL or valid for the stated counts
-/// for the duration of the call; the callbacks must follow their documented contracts.
+/// for the duration of the call; `out` must not overlap any input; the callbacks must follow
+/// their documented contracts.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn hall_trace(
     settings: *const hall_settings,
@@ -697,7 +717,7 @@ pub unsafe extern "C" fn hall_trace(
 ///
 /// # Safety
 /// As `hall_trace`; `rays` and `results` must hold `count` elements (either may be NULL only
-/// when `count` is 0).
+/// when `count` is 0) and must not overlap.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn hall_trace_batch(
     settings: *const hall_settings,

@@ -124,7 +124,7 @@ static void statuses_and_version(void) {
     CHECK(strcmp(hall_status_str(7), "unknown status") == 0);
     CHECK(strcmp(hall_status_str(1000), "unknown status") == 0);
     CHECK(strcmp(hall_status_str(UINT32_MAX), "unknown status") == 0);
-    CHECK(hall_version() != NULL && strcmp(hall_version(), "0.1.0") == 0);
+    CHECK(hall_version() != NULL && strcmp(hall_version(), "0.2.0") == 0);
 }
 
 static void helpers(void) {
@@ -739,7 +739,7 @@ static void trace_arguments(void) {
     st.shader = 2;
     CHECK_FAILS(out, hall_trace(&st, &f.scene, &ray, &out), HALL_STATUS_INVALID_ARGUMENT);
     st = f.settings;
-    st.terms = 2;
+    st.color_only = 2;
     CHECK_FAILS(out, hall_trace(&st, &f.scene, &ray, &out), HALL_STATUS_INVALID_ARGUMENT);
     st = f.settings;
     st.outside_attenuation.kind = 3;
