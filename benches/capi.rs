@@ -171,34 +171,6 @@ impl Scene for Opaque<'_> {
     }
 }
 
-/// The lights as the C ABI takes them.
-fn c_lights(lights: &[hall::Light]) -> Vec<hall_light> {
-    lights
-        .iter()
-        .map(|l| match *l {
-            hall::Light::Point {
-                position,
-                intensity,
-                ..
-            } => hall_light {
-                kind: 0,
-                vector: position.into(),
-                intensity: intensity.into(),
-                falloff: 0,
-            },
-            hall::Light::Directional {
-                direction,
-                intensity,
-            } => hall_light {
-                kind: 1,
-                vector: direction.into(),
-                intensity: intensity.into(),
-                falloff: 0,
-            },
-        })
-        .collect()
-}
-
 fn pixels() -> Vec<(u32, u32)> {
     (0..12)
         .flat_map(|j| (0..16).map(move |i| (i * W / 16 + 7, j * H / 12 + 5)))
@@ -224,7 +196,7 @@ fn trees(c: &mut Criterion) {
     );
     let host = Host { scene, table, keys };
     let c_materials: Vec<hall_material> = host.table.iter().map(hall_material::from).collect();
-    let c_lights = c_lights(&host.scene.lights);
+    let c_lights: Vec<hall_light> = host.scene.lights.iter().map(hall_light::from).collect();
     let c_scene = hall_scene {
         user_data: &host as *const Host as *mut c_void,
         intersect: Some(host_intersect),
@@ -431,7 +403,7 @@ fn mesh_trees(c: &mut Criterion) {
         .iter()
         .map(hall_material::from)
         .collect();
-    let lights = c_lights(&host.scene.lights);
+    let lights: Vec<hall_light> = host.scene.lights.iter().map(hall_light::from).collect();
     let c_scene = hall_scene {
         user_data: &host as *const MeshHost as *mut c_void,
         intersect: Some(mesh_intersect),

@@ -146,14 +146,7 @@ fn run<Sh: Shader>(a: &Args, tracer: Tracer<Sh>) -> Result<(), String> {
         let full = par_pixels(w, h, |x, y| {
             shapes::render_pixel(&tracer, &scene, &camera, (x, y), (w, h), a.samples)
         });
-        let colors = full
-            .iter()
-            .map(|p| PixelColor {
-                color: p.color,
-                counters: p.counters,
-                failed: p.failed,
-            })
-            .collect();
+        let colors = full.iter().map(PixelColor::from).collect();
         (colors, Some(full))
     } else {
         let colors = par_pixels(w, h, |x, y| {

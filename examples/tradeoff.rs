@@ -406,16 +406,22 @@ impl GlassOutliers {
                 self.pixels
             )
         };
+        let verdict = if self.uniform.1 < 1.0 / 255.0 {
+            "under 1/255"
+        } else {
+            "still not under 1/255"
+        };
         format!(
             "\n## Where the glass scene's outliers come from\n\n`preset:exact` (depth 16, ε = 0) \
              against the reference, as in the glass table, and again with the checkerboard \
              floor made one color. Seen through several refractions the board shrinks, so \
-             checker edges pass within a ten-thousandth of a pixel of many sample positions; \
-             there f32 and f64 rays land on different squares (the reference itself jumps to \
-             the f32 value when its primary ray moves by 6e-5 pixel). Without the edges the \
-             p99.9 error is under 1/255; what remains are other edges (silhouettes and TIR \
-             boundaries seen through the glass).\n\n| floor | MAE | p99.9 | pixels off by > 1/255 |\n\
-             | --- | --- | --- | --- |\n{}{}",
+             checker edges pass very close to many sample positions, and there f32 and f64 \
+             rays can land on different squares. With the floor one color ({} against {} \
+             pixels off by more than 1/255) the p99.9 error is {verdict}; what remains are \
+             other edges seen through the glass (silhouettes, TIR boundaries).\n\n\
+             | floor | MAE | p99.9 | pixels off by > 1/255 |\n| --- | --- | --- | --- |\n{}{}",
+            self.uniform.2,
+            self.checker.2,
             row("checkered", self.checker),
             row("one color", self.uniform)
         )

@@ -103,9 +103,11 @@ pub fn reflect(v: Vec3, n: Vec3) -> Vec3 {
 /// carries two roundings of 2⁻⁵³, and the decision is monotone in `cos_i` (one switch from TIR
 /// to transmission as the cosine grows, for every η) and exact to f64 resolution. In f32,
 /// (1 − c)(1 + c) is not monotone at the ulp level and the decision flickered back and forth
-/// near the critical angle of nearly matched indices. The f64 radicand also keeps cos θ_t
-/// accurate to an f32 rounding right up to the critical angle, where f32 lost half its digits
-/// to the cancellation in 1 − sin²θ_t. Scalar f64 costs the same as f32 here.
+/// near the critical angle of nearly matched indices. The f64 radicand also shrinks the error
+/// of cos θ_t near the critical angle, where 1 − sin²θ_t cancels: its relative error is about
+/// 2⁻⁵³ (instead of 2⁻²⁴) divided by that radicand, so it is still many ulps just past the
+/// critical angle of nearly matched indices, but no longer half the digits. The cost was
+/// within criterion's noise.
 #[inline]
 pub(crate) fn cos_transmitted(cos_i: f32, eta: f32) -> Option<f32> {
     // Absurd relative indices count as TIR too, so refract and Fresnel keep one predicate.

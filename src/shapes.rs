@@ -453,6 +453,17 @@ pub struct PixelColor {
     pub failed: u32,
 }
 
+impl From<&PixelResult> for PixelColor {
+    /// The color part of a full pixel result.
+    fn from(p: &PixelResult) -> Self {
+        Self {
+            color: p.color,
+            counters: p.counters,
+            failed: p.failed,
+        }
+    }
+}
+
 /// Returns the side of the stratified sample grid for `samples` samples per pixel: the
 /// samples are the centres of an n × n grid of cells with n = round(√samples), at least 1
 /// (so 4 gives 2 × 2, 1 the pixel centre). The positions are fixed, not jittered, so every

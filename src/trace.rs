@@ -762,6 +762,7 @@ impl<Sh: Shader> Tracer<Sh> {
         })
     }
 
+    #[inline]
     fn run<S: Scene + ?Sized, R: Recorder>(
         &self,
         scene: &S,

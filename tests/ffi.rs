@@ -459,3 +459,47 @@ fn version_is_the_crate_version() {
     let v = unsafe { CStr::from_ptr(hall_version()) };
     assert_eq!(v.to_str().unwrap(), env!("CARGO_PKG_VERSION"));
 }
+
+#[test]
+fn lights_convert_to_c_and_back() {
+    use hall::Vec3;
+    use hall::light::Falloff;
+    let lights = [
+        hall::Light::point(Vec3::new(1.0, 2.0, 3.0), hall::Rgb::new(0.5, 0.25, 1.0)),
+        hall::Light::Point {
+            position: Vec3::new(-4.0, 0.5, 2.0),
+            intensity: hall::Rgb::splat(2.0),
+            falloff: Falloff::InverseSquare,
+        },
+        hall::Light::directional(Vec3::new(0.0, 0.6, 0.8), hall::Rgb::WHITE),
+    ];
+    for l in lights {
+        let c = hall_light::from(&l);
+        let back = hall::Light::try_from(&c).expect("a valid light converts back");
+        match (l, back) {
+            (
+                hall::Light::Point {
+                    position: p,
+                    intensity: i,
+                    falloff: f,
+                },
+                hall::Light::Point {
+                    position: q,
+                    intensity: j,
+                    falloff: g,
+                },
+            ) => assert!(p == q && i == j && f == g, "{l:?} -> {back:?}"),
+            (
+                hall::Light::Directional {
+                    direction: d,
+                    intensity: i,
+                },
+                hall::Light::Directional {
+                    direction: e,
+                    intensity: j,
+                },
+            ) => assert!((d - e).length() < 1e-6 && i == j, "{l:?} -> {back:?}"),
+            _ => panic!("{l:?} changed kind: {back:?}"),
+        }
+    }
+}

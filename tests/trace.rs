@@ -613,6 +613,10 @@ fn deeply_nested_media_are_all_tracked() {
     assert!(a.dot(dir) < 0.9999, "the outer surface did refract: {a}");
 }
 
+fn bits(c: Rgb) -> [u32; 3] {
+    [c.r.to_bits(), c.g.to_bits(), c.b.to_bits()]
+}
+
 #[test]
 fn color_only_traces_are_the_full_traces_bit_for_bit() {
     // trace_color skips the six-term breakdowns, nothing else: same color and counters, in
@@ -642,7 +646,12 @@ fn color_only_traces_are_the_full_traces_bit_for_bit() {
                     let full = shapes::render_pixel(&tracer, &scene, &cam, (x, y), (w, h), 4);
                     let color =
                         shapes::render_pixel_color(&tracer, &scene, &cam, (x, y), (w, h), 4);
-                    assert_eq!(full.color, color.color, "{name} {depth} {eps} ({x}, {y})");
+                    // Bit for bit (== would let −0.0 pass for 0.0).
+                    assert_eq!(
+                        bits(full.color),
+                        bits(color.color),
+                        "{name} {depth} {eps} ({x}, {y})"
+                    );
                     assert_eq!(full.counters, color.counters, "{name} ({x}, {y})");
                     assert_eq!(full.failed, color.failed);
                     nodes += full.counters.nodes;
@@ -653,7 +662,7 @@ fn color_only_traces_are_the_full_traces_bit_for_bit() {
             let (o, d) = cam.ray(24.5, 18.5, w, h);
             let t = tracer.trace(&scene, o, d).unwrap();
             let c = tracer.trace_color(&scene, o, d).unwrap();
-            assert_eq!((t.color, t.counters), (c.color, c.counters));
+            assert_eq!((bits(t.color), t.counters), (bits(c.color), c.counters));
         }
     }
     // Bad rays are rejected the same way.

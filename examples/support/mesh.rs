@@ -184,6 +184,8 @@ pub struct MeshScene {
     tris: Vec<Triangle>,
     /// (mesh, triangle) of each BVH primitive.
     prims: Vec<(u32, u32)>,
+    /// Where each mesh's materials start in [`MeshScene::material_table`].
+    material_base: Vec<u32>,
     bvh: CwBvh,
     transmissive: bool,
 }
@@ -213,6 +215,15 @@ impl MeshScene {
         let order = &bvh.primitive_indices;
         let tris = order.iter().map(|&i| tris[i as usize]).collect();
         let prims = order.iter().map(|&i| prims[i as usize]).collect();
+        let mut material_base = Vec::with_capacity(meshes.len());
+        let mut next = 0u32;
+        for m in &meshes {
+            material_base.push(next);
+            next += match m.surface {
+                MeshSurface::Uniform(_) => 1,
+                MeshSurface::Checker { .. } => 2,
+            };
+        }
         let mut transmissive = false;
         for m in &meshes {
             let mut s = m.surface;
@@ -225,6 +236,7 @@ impl MeshScene {
             sky,
             tris,
             prims,
+            material_base,
             bvh,
             transmissive,
         }
@@ -268,14 +280,8 @@ impl MeshScene {
         let (mi, _) = self.prims[hit.primitive_id as usize];
         let (mesh, p, n) = self.vertices(hit.primitive_id as usize);
         let sp = surface_point(p, n, ray.origin, ray.direction);
-        let base: usize = self.meshes[..mi as usize]
-            .iter()
-            .map(|m| match m.surface {
-                MeshSurface::Uniform(_) => 1,
-                MeshSurface::Checker { .. } => 2,
-            })
-            .sum();
-        Some((hit.t, sp, (base + mesh.surface.index(sp.point)) as u32))
+        let base = self.material_base[mi as usize];
+        Some((hit.t, sp, base + mesh.surface.index(sp.point) as u32))
     }
 
     /// The closest triangle hit along `ray`, if any.

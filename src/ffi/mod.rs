@@ -531,6 +531,36 @@ impl TryFrom<&hall_light> for Light {
     }
 }
 
+impl From<&Light> for hall_light {
+    /// The light as C sees it (the inverse of the `TryFrom` above for every valid light).
+    fn from(l: &Light) -> Self {
+        match *l {
+            Light::Point {
+                position,
+                intensity,
+                falloff,
+            } => hall_light {
+                kind: 0,
+                vector: position.into(),
+                intensity: intensity.into(),
+                falloff: match falloff {
+                    Falloff::None => 0,
+                    Falloff::InverseSquare => 1,
+                },
+            },
+            Light::Directional {
+                direction,
+                intensity,
+            } => hall_light {
+                kind: 1,
+                vector: direction.into(),
+                intensity: intensity.into(),
+                falloff: 0,
+            },
+        }
+    }
+}
+
 // The layouts C sees; tests/c/bad_input.c and examples/c/host.cpp assert the same numbers.
 const _: () = {
     assert!(size_of::<hall_vec3>() == 12 && align_of::<hall_vec3>() == 4);
