@@ -7,7 +7,9 @@
 //! Prints rays by kind, time, rays per second, and the share of the frame spent in the
 //! intersector (the `Scene` calls, timed) against hall (everything else: tree, shading).
 //!
-//! `cargo run --release --example mesh -- [--size WxH] [--samples N] [--output PATH]`
+//! `cargo run --release --example mesh -- [--size WxH] [--samples N] [--output PATH]
+//! [--threads N]`: one thread by default, which also measures the time split; more threads
+//! share one `Tracer` (it is `Sync`) and render the same image bit for bit.
 
 #[allow(dead_code)]
 #[path = "support/mod.rs"]
@@ -21,6 +23,7 @@ fn main() {
     let mut size = (640u32, 480u32);
     let mut samples = 4u32;
     let mut output = PathBuf::from("mesh.png");
+    let mut threads = 1usize;
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
         let mut value = || {
@@ -38,9 +41,17 @@ fn main() {
             }
             "--samples" => samples = value().parse().unwrap_or_else(|_| fail("--samples N")),
             "--output" => output = PathBuf::from(value()),
+            "--threads" => {
+                threads = value()
+                    .parse()
+                    .ok()
+                    .filter(|&n| n > 0)
+                    .unwrap_or_else(|| fail("--threads N (N > 0)"))
+            }
             "--help" | "-h" => {
                 println!(
-                    "mesh [--size WxH (640x480)] [--samples N (4)] [--output PATH (mesh.png)]"
+                    "mesh [--size WxH (640x480)] [--samples N (4)] [--output PATH (mesh.png)] \
+                     [--threads N (1: also measures the intersector's share of the frame)]"
                 );
                 return;
             }
@@ -55,7 +66,15 @@ fn main() {
         t.elapsed().as_secs_f64()
     );
     let tracer = Tracer::new(Settings::default()).expect("default settings are valid");
-    let frame = support::render::render(&tracer, &scene, &camera, size, samples);
+    let frame = if threads == 1 {
+        support::render::render(&tracer, &scene, &camera, size, samples)
+    } else {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap_or_else(|e| fail(&e.to_string()));
+        pool.install(|| support::render::render_parallel(&tracer, &scene, &camera, size, samples))
+    };
     frame.report("mesh");
     if let Err(e) = frame.save_png(&output) {
         fail(&e);

@@ -118,3 +118,28 @@ fn teapot_data_has_32_patches_over_306_points() {
         .all(|(p, n)| Vec3::new(p.x, 0.0, p.z).dot(*n) >= -1e-3);
     assert!(outward);
 }
+
+#[test]
+fn the_mesh_host_renders_the_same_frame_on_several_threads() {
+    // One Tracer shared by every thread over the obvhs scene: the same pixels, bit for bit, and
+    // the same counters as the one-thread render.
+    let (scene, camera) = support::scene::showcase();
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let one = render(&tracer, &scene, &camera, (64, 48), 1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let many =
+        pool.install(|| support::render::render_parallel(&tracer, &scene, &camera, (64, 48), 1));
+    assert_eq!(many.threads, 2);
+    let bits = |f: &support::render::Frame| -> Vec<[u32; 3]> {
+        f.pixels
+            .iter()
+            .map(|c| [c.r.to_bits(), c.g.to_bits(), c.b.to_bits()])
+            .collect()
+    };
+    assert_eq!(bits(&one), bits(&many));
+    assert_eq!(one.counters, many.counters);
+    assert!(one.counters.rays() > 64 * 48, "the frame traced something");
+}

@@ -1,5 +1,6 @@
-//! Rendering a frame through a [`Scene`] on one thread, with the time spent inside the scene's
-//! queries (the intersector) measured apart from the rest (hall: tree evaluation and shading).
+//! Rendering a frame through a [`Scene`]: on one thread, with the time spent inside the scene's
+//! queries (the intersector) measured apart from the rest (hall: tree evaluation and shading),
+//! or on every core (one tracer shared by all threads: it is `Sync`), for throughput.
 
 use hall::shapes::{self, Camera};
 use hall::trace::{Hit, Ray};
@@ -65,10 +66,11 @@ pub struct Frame {
     pub failed: u64,
     /// Wall time of the frame.
     pub elapsed: Duration,
-    /// Of which inside `Scene::intersect`.
-    pub in_intersect: Duration,
-    /// Of which inside `Scene::occlusion`.
-    pub in_occlusion: Duration,
+    /// Of which inside `Scene::intersect` and `Scene::occlusion`, when measured (on one
+    /// thread only).
+    pub split: Option<(Duration, Duration)>,
+    /// Threads that rendered the frame.
+    pub threads: usize,
 }
 
 impl Frame {
@@ -99,12 +101,12 @@ impl Frame {
     pub fn report(&self, who: &str) {
         let c = &self.counters;
         let s = self.elapsed.as_secs_f64();
-        let scene = (self.in_intersect + self.in_occlusion).as_secs_f64();
         println!(
-            "{who}: {}x{}, {:.3} s, {} rays ({:.2} M rays/s): primary {}, shadow {}, reflection {}, transmission {}",
+            "{who}: {}x{}, {:.3} s on {} thread(s), {} rays ({:.2} M rays/s): primary {}, shadow {}, reflection {}, transmission {}",
             self.width,
             self.height,
             s,
+            self.threads,
             self.rays(),
             self.rays() as f64 / s / 1e6,
             c.primary,
@@ -116,11 +118,16 @@ impl Frame {
             "{who}: unusable hits (hall's policy: that sample black): {}",
             self.failed
         );
+        let Some((intersect, occlusion)) = self.split else {
+            println!("{who}: time split not measured (several threads; use --threads 1)");
+            return;
+        };
+        let scene = (intersect + occlusion).as_secs_f64();
         println!(
             "{who}: time in the intersector {:.1} % (closest hit {:.1} %, occlusion {:.1} %), in hall {:.1} %",
             100.0 * scene / s,
-            100.0 * self.in_intersect.as_secs_f64() / s,
-            100.0 * self.in_occlusion.as_secs_f64() / s,
+            100.0 * intersect.as_secs_f64() / s,
+            100.0 * occlusion.as_secs_f64() / s,
             100.0 * (1.0 - scene / s)
         );
     }
@@ -162,8 +169,57 @@ pub fn render<S: Scene>(
         counters,
         failed,
         elapsed: start.elapsed(),
-        in_intersect: timed.intersect.get(),
-        in_occlusion: timed.occlusion.get(),
+        split: Some((timed.intersect.get(), timed.occlusion.get())),
+        threads: 1,
+    }
+}
+
+/// Renders the frame as [`render`] does (the same pixels, bit for bit), rows spread over
+/// rayon's threads, without the time split.
+pub fn render_parallel<S: Scene + Sync>(
+    tracer: &Tracer,
+    scene: &S,
+    camera: &Camera,
+    (width, height): (u32, u32),
+    samples: u32,
+) -> Frame {
+    use rayon::prelude::*;
+    let start = Instant::now();
+    let rows: Vec<Vec<shapes::PixelColor>> = (0..height)
+        .into_par_iter()
+        .map(|y| {
+            (0..width)
+                .map(|x| {
+                    shapes::render_pixel_color(
+                        tracer,
+                        scene,
+                        camera,
+                        (x, y),
+                        (width, height),
+                        samples,
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    let elapsed = start.elapsed();
+    let mut counters = Counters::default();
+    let mut failed = 0u64;
+    let mut pixels = Vec::with_capacity((width * height) as usize);
+    for p in rows.iter().flatten() {
+        counters.add(&p.counters);
+        failed += u64::from(p.failed);
+        pixels.push(p.color);
+    }
+    Frame {
+        width,
+        height,
+        pixels,
+        counters,
+        failed,
+        elapsed,
+        split: None,
+        threads: rayon::current_num_threads(),
     }
 }
 
