@@ -101,49 +101,97 @@ fn to_ray(r: &hall_ray) -> Ray {
     }
 }
 
-unsafe extern "C" fn host_intersect(
+/// A host behind C callbacks: its scene, and its closest hit as the C ABI takes it (with the
+/// index into its material table).
+trait CHost {
+    type S: Scene;
+    fn scene(&self) -> &Self::S;
+    fn hit(&self, ray: &Ray) -> Option<hall_hit>;
+}
+
+impl CHost for Host {
+    type S = ListScene;
+    fn scene(&self) -> &ListScene {
+        &self.scene
+    }
+    fn hit(&self, ray: &Ray) -> Option<hall_hit> {
+        self.scene.intersect(ray).map(|h| hall_hit {
+            t: h.t,
+            point: h.point.into(),
+            geometric_normal: h.geometric_normal.into(),
+            shading_normal: h.shading_normal.into(),
+            material: self.index(&h.material),
+            error: h.error,
+        })
+    }
+}
+
+unsafe extern "C" fn c_intersect<H: CHost>(
     user: *mut c_void,
     ray: *const hall_ray,
     hit: *mut hall_hit,
 ) -> i32 {
-    // SAFETY: `user` is the Host the bench passed; `ray` and `hit` are valid during the call.
-    let (host, ray) = unsafe { (&*(user as *const Host), &*ray) };
-    match host.scene.intersect(&to_ray(ray)) {
+    // SAFETY: `user` is the H the bench passed; `ray` and `hit` are valid during the call.
+    let (host, ray) = unsafe { (&*(user as *const H), &*ray) };
+    match host.hit(&to_ray(ray)) {
         Some(h) => {
-            let out = hall_hit {
-                t: h.t,
-                point: h.point.into(),
-                geometric_normal: h.geometric_normal.into(),
-                shading_normal: h.shading_normal.into(),
-                material: host.index(&h.material),
-                error: h.error,
-            };
             // SAFETY: valid during the call.
-            unsafe { hit.write(out) };
+            unsafe { hit.write(h) };
             1
         }
         None => 0,
     }
 }
 
-unsafe extern "C" fn host_occlusion(
+unsafe extern "C" fn c_occlusion<H: CHost>(
     user: *mut c_void,
     ray: *const hall_ray,
     t: *mut hall_rgb,
 ) -> i32 {
     // SAFETY: as above.
-    let (host, ray) = unsafe { (&*(user as *const Host), &*ray) };
-    let tr = host.scene.occlusion(&to_ray(ray), Offset::Robust);
+    let (host, ray) = unsafe { (&*(user as *const H), &*ray) };
+    let tr = host.scene().occlusion(&to_ray(ray), Offset::Robust);
     // SAFETY: valid during the call.
     unsafe { t.write(tr.into()) };
     0
 }
 
-unsafe extern "C" fn host_background(user: *mut c_void, d: hall_vec3, out: *mut hall_rgb) {
+unsafe extern "C" fn c_background<H: CHost>(user: *mut c_void, d: hall_vec3, out: *mut hall_rgb) {
     // SAFETY: as above.
-    let host = unsafe { &*(user as *const Host) };
+    let host = unsafe { &*(user as *const H) };
     // SAFETY: valid during the call.
-    unsafe { out.write(host.scene.background(d.into()).into()) };
+    unsafe { out.write(host.scene().background(d.into()).into()) };
+}
+
+/// The C scene over `host`, its material table and its lights (which must outlive it).
+fn c_scene<H: CHost>(host: &H, materials: &[hall_material], lights: &[hall_light]) -> hall_scene {
+    hall_scene {
+        user_data: host as *const H as *mut c_void,
+        intersect: Some(c_intersect::<H>),
+        occlusion: Some(c_occlusion::<H>),
+        background_fn: Some(c_background::<H>),
+        materials: materials.as_ptr(),
+        material_count: materials.len(),
+        lights: lights.as_ptr(),
+        light_count: lights.len(),
+        ambient: host.scene().ambient().into(),
+        background: hall_rgb::default(),
+    }
+}
+
+/// The primary rays of [`pixels`] through `cam`.
+fn primary_rays(cam: &Camera) -> Vec<hall_ray> {
+    pixels()
+        .iter()
+        .map(|&(x, y)| {
+            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
+            hall_ray {
+                origin: o.into(),
+                direction: d.into(),
+                t_max: f32::INFINITY,
+            }
+        })
+        .collect()
 }
 
 /// The same scene behind dynamic dispatch with no inlining: the Rust twin of a callback host
@@ -197,31 +245,10 @@ fn trees(c: &mut Criterion) {
     let host = Host { scene, table, keys };
     let c_materials: Vec<hall_material> = host.table.iter().map(hall_material::from).collect();
     let c_lights: Vec<hall_light> = host.scene.lights.iter().map(hall_light::from).collect();
-    let c_scene = hall_scene {
-        user_data: &host as *const Host as *mut c_void,
-        intersect: Some(host_intersect),
-        occlusion: Some(host_occlusion),
-        background_fn: Some(host_background),
-        materials: c_materials.as_ptr(),
-        material_count: c_materials.len(),
-        lights: c_lights.as_ptr(),
-        light_count: c_lights.len(),
-        ambient: host.scene.ambient.into(),
-        background: hall_rgb::default(),
-    };
+    let c_scene = c_scene(&host, &c_materials, &c_lights);
     let settings = hall_settings_default();
     let tracer = Tracer::new(Settings::default()).unwrap();
-    let rays: Vec<hall_ray> = pixels()
-        .iter()
-        .map(|&(x, y)| {
-            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
-            hall_ray {
-                origin: o.into(),
-                direction: d.into(),
-                t_max: f32::INFINITY,
-            }
-        })
-        .collect();
+    let rays = primary_rays(&cam);
 
     // The two paths must agree before their times mean anything.
     for r in &rays {
@@ -349,49 +376,23 @@ struct MeshHost {
     scene: MeshScene,
 }
 
-unsafe extern "C" fn mesh_intersect(
-    user: *mut c_void,
-    ray: *const hall_ray,
-    hit: *mut hall_hit,
-) -> i32 {
-    // SAFETY: `user` is the MeshHost the bench passed; `ray` and `hit` are valid during the call.
-    let (host, ray) = unsafe { (&*(user as *const MeshHost), &*ray) };
-    match host.scene.intersect_indexed(&to_ray(ray)) {
-        Some((t, sp, material)) => {
-            let out = hall_hit {
+impl CHost for MeshHost {
+    type S = MeshScene;
+    fn scene(&self) -> &MeshScene {
+        &self.scene
+    }
+    fn hit(&self, ray: &Ray) -> Option<hall_hit> {
+        self.scene
+            .intersect_indexed(ray)
+            .map(|(t, sp, material)| hall_hit {
                 t,
                 point: sp.point.into(),
                 geometric_normal: sp.geometric_normal.into(),
                 shading_normal: sp.shading_normal.into(),
                 material,
                 error: sp.error,
-            };
-            // SAFETY: valid during the call.
-            unsafe { hit.write(out) };
-            1
-        }
-        None => 0,
+            })
     }
-}
-
-unsafe extern "C" fn mesh_occlusion(
-    user: *mut c_void,
-    ray: *const hall_ray,
-    t: *mut hall_rgb,
-) -> i32 {
-    // SAFETY: as above.
-    let (host, ray) = unsafe { (&*(user as *const MeshHost), &*ray) };
-    let tr = host.scene.occlusion(&to_ray(ray), Offset::Robust);
-    // SAFETY: valid during the call.
-    unsafe { t.write(tr.into()) };
-    0
-}
-
-unsafe extern "C" fn mesh_background(user: *mut c_void, d: hall_vec3, out: *mut hall_rgb) {
-    // SAFETY: as above.
-    let host = unsafe { &*(user as *const MeshHost) };
-    // SAFETY: valid during the call.
-    unsafe { out.write(host.scene.background(d.into()).into()) };
 }
 
 fn mesh_trees(c: &mut Criterion) {
@@ -404,31 +405,10 @@ fn mesh_trees(c: &mut Criterion) {
         .map(hall_material::from)
         .collect();
     let lights: Vec<hall_light> = host.scene.lights.iter().map(hall_light::from).collect();
-    let c_scene = hall_scene {
-        user_data: &host as *const MeshHost as *mut c_void,
-        intersect: Some(mesh_intersect),
-        occlusion: Some(mesh_occlusion),
-        background_fn: Some(mesh_background),
-        materials: table.as_ptr(),
-        material_count: table.len(),
-        lights: lights.as_ptr(),
-        light_count: lights.len(),
-        ambient: host.scene.ambient.into(),
-        background: hall_rgb::default(),
-    };
+    let c_scene = c_scene(&host, &table, &lights);
     let settings = hall_settings_default();
     let tracer = Tracer::new(Settings::default()).unwrap();
-    let rays: Vec<hall_ray> = pixels()
-        .iter()
-        .map(|&(x, y)| {
-            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
-            hall_ray {
-                origin: o.into(),
-                direction: d.into(),
-                t_max: f32::INFINITY,
-            }
-        })
-        .collect();
+    let rays = primary_rays(&cam);
     // The two paths must agree ray for ray (a degenerate triangle fails both the same way).
     let mut results = vec![hall_trace_result::default(); rays.len()];
     // SAFETY: `rays` and `results` hold the same number of elements.

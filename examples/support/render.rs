@@ -2,7 +2,7 @@
 //! queries (the intersector) measured apart from the rest (hall: tree evaluation and shading),
 //! or on every core (one tracer shared by all threads: it is `Sync`), for throughput.
 
-use hall::shapes::{self, Camera};
+use hall::shapes::{self, Camera, PixelColor};
 use hall::trace::{Hit, Ray};
 use hall::{Counters, Light, Offset, Rgb, Scene, Tracer, Vec3};
 use std::cell::Cell;
@@ -143,35 +143,14 @@ pub fn render<S: Scene>(
     samples: u32,
 ) -> Frame {
     let timed = Timed::new(scene);
-    let mut counters = Counters::default();
-    let mut failed = 0u64;
-    let mut pixels = Vec::with_capacity((width * height) as usize);
     let start = Instant::now();
-    for y in 0..height {
-        for x in 0..width {
-            let p = shapes::render_pixel_color(
-                tracer,
-                &timed,
-                camera,
-                (x, y),
-                (width, height),
-                samples,
-            );
-            counters.add(&p.counters);
-            failed += u64::from(p.failed);
-            pixels.push(p.color);
-        }
-    }
-    Frame {
-        width,
-        height,
-        pixels,
-        counters,
-        failed,
-        elapsed: start.elapsed(),
-        split: Some((timed.intersect.get(), timed.occlusion.get())),
-        threads: 1,
-    }
+    let pixels: Vec<PixelColor> = (0..height)
+        .flat_map(|y| (0..width).map(move |x| (x, y)))
+        .map(|p| shapes::render_pixel_color(tracer, &timed, camera, p, (width, height), samples))
+        .collect();
+    let mut frame = Frame::new((width, height), &pixels, start.elapsed(), 1);
+    frame.split = Some((timed.intersect.get(), timed.occlusion.get()));
+    frame
 }
 
 /// Renders the frame as [`render`] does (the same pixels, bit for bit), rows spread over
@@ -185,41 +164,43 @@ pub fn render_parallel<S: Scene + Sync>(
 ) -> Frame {
     use rayon::prelude::*;
     let start = Instant::now();
-    let rows: Vec<Vec<shapes::PixelColor>> = (0..height)
+    let pixels: Vec<PixelColor> = (0..height)
         .into_par_iter()
-        .map(|y| {
-            (0..width)
-                .map(|x| {
-                    shapes::render_pixel_color(
-                        tracer,
-                        scene,
-                        camera,
-                        (x, y),
-                        (width, height),
-                        samples,
-                    )
-                })
-                .collect()
-        })
+        .flat_map_iter(|y| (0..width).map(move |x| (x, y)))
+        .map(|p| shapes::render_pixel_color(tracer, scene, camera, p, (width, height), samples))
         .collect();
-    let elapsed = start.elapsed();
-    let mut counters = Counters::default();
-    let mut failed = 0u64;
-    let mut pixels = Vec::with_capacity((width * height) as usize);
-    for p in rows.iter().flatten() {
-        counters.add(&p.counters);
-        failed += u64::from(p.failed);
-        pixels.push(p.color);
-    }
-    Frame {
-        width,
-        height,
-        pixels,
-        counters,
-        failed,
-        elapsed,
-        split: None,
-        threads: rayon::current_num_threads(),
+    Frame::new(
+        (width, height),
+        &pixels,
+        start.elapsed(),
+        rayon::current_num_threads(),
+    )
+}
+
+impl Frame {
+    /// A frame of `pixels` (row-major), their counters summed, no time split.
+    fn new(
+        (width, height): (u32, u32),
+        pixels: &[PixelColor],
+        elapsed: Duration,
+        threads: usize,
+    ) -> Self {
+        let mut counters = Counters::default();
+        let mut failed = 0u64;
+        for p in pixels {
+            counters.add(&p.counters);
+            failed += u64::from(p.failed);
+        }
+        Frame {
+            width,
+            height,
+            pixels: pixels.iter().map(|p| p.color).collect(),
+            counters,
+            failed,
+            elapsed,
+            split: None,
+            threads,
+        }
     }
 }
 
