@@ -219,6 +219,29 @@ impl Scene for Opaque<'_> {
     }
 }
 
+/// One `hall_trace_batch` call over `rays` into `results` (as long as `rays`); returns a channel
+/// of the first result so the work is not optimized away.
+fn batch(
+    settings: &hall_settings,
+    scene: &hall_scene,
+    rays: &[hall_ray],
+    results: &mut [hall_trace_result],
+) -> f32 {
+    assert_eq!(rays.len(), results.len());
+    // SAFETY: every pointer is valid for the call; `rays` and `results` hold the same number of
+    // elements and do not overlap.
+    unsafe {
+        hall_trace_batch(
+            settings,
+            scene,
+            rays.as_ptr(),
+            rays.len(),
+            results.as_mut_ptr(),
+        )
+    };
+    results[0].color.r
+}
+
 fn pixels() -> Vec<(u32, u32)> {
     (0..12)
         .flat_map(|j| (0..16).map(move |i| (i * W / 16 + 7, j * H / 12 + 5)))
@@ -317,21 +340,9 @@ fn trees(c: &mut Criterion) {
     });
     g.bench_function("c_hall_trace_batch", |b| {
         let mut results = vec![hall_trace_result::default(); rays.len()];
-        b.iter(|| {
-            // SAFETY: `rays` and `results` hold the same number of elements.
-            unsafe {
-                hall_trace_batch(
-                    &settings,
-                    black_box(&c_scene),
-                    rays.as_ptr(),
-                    rays.len(),
-                    results.as_mut_ptr(),
-                )
-            };
-            results[0].color.r
-        })
+        b.iter(|| batch(&settings, black_box(&c_scene), &rays, &mut results))
     });
-    // The color alone on both sides: `trace_color` and `terms = 0`.
+    // The color alone on both sides: `trace_color` and `color_only = 1`.
     g.bench_function("rust_trace_color", |b| {
         b.iter(|| {
             rays.iter()
@@ -351,19 +362,7 @@ fn trees(c: &mut Criterion) {
     };
     g.bench_function("c_hall_trace_batch_color", |b| {
         let mut results = vec![hall_trace_result::default(); rays.len()];
-        b.iter(|| {
-            // SAFETY: `rays` and `results` hold the same number of elements.
-            unsafe {
-                hall_trace_batch(
-                    &color_only,
-                    black_box(&c_scene),
-                    rays.as_ptr(),
-                    rays.len(),
-                    results.as_mut_ptr(),
-                )
-            };
-            results[0].color.r
-        })
+        b.iter(|| batch(&color_only, black_box(&c_scene), &rays, &mut results))
     });
     g.finish();
 }
@@ -411,16 +410,7 @@ fn mesh_trees(c: &mut Criterion) {
     let rays = primary_rays(&cam);
     // The two paths must agree ray for ray (a degenerate triangle fails both the same way).
     let mut results = vec![hall_trace_result::default(); rays.len()];
-    // SAFETY: `rays` and `results` hold the same number of elements.
-    unsafe {
-        hall_trace_batch(
-            &settings,
-            &c_scene,
-            rays.as_ptr(),
-            rays.len(),
-            results.as_mut_ptr(),
-        )
-    };
+    batch(&settings, &c_scene, &rays, &mut results);
     for (r, out) in rays.iter().zip(&results) {
         match tracer.trace(&host.scene, r.origin.into(), r.direction.into()) {
             Ok(a) => {
@@ -453,19 +443,7 @@ fn mesh_trees(c: &mut Criterion) {
         })
     });
     g.bench_function("c_hall_trace_batch", |b| {
-        b.iter(|| {
-            // SAFETY: `rays` and `results` hold the same number of elements.
-            unsafe {
-                hall_trace_batch(
-                    &settings,
-                    black_box(&c_scene),
-                    rays.as_ptr(),
-                    rays.len(),
-                    results.as_mut_ptr(),
-                )
-            };
-            results[0].color.r
-        })
+        b.iter(|| batch(&settings, black_box(&c_scene), &rays, &mut results))
     });
     g.finish();
 }
