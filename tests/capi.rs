@@ -12,87 +12,9 @@ mod common;
 
 use hall::shapes;
 use hall::{Settings, Tracer};
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn work_dir() -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("capi-tests");
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn libs() -> &'static Path {
-    common::c_libs()
-}
-
-enum Link {
-    Static,
-    Shared,
-}
-
-fn compile(sources: &[&str], out: &str, cpp: bool, link: Link) -> PathBuf {
-    let exe = work_dir().join(out);
-    let compiler = if cpp {
-        std::env::var("CXX").unwrap_or_else(|_| "c++".into())
-    } else {
-        std::env::var("CC").unwrap_or_else(|_| "cc".into())
-    };
-    let mut cmd = Command::new(compiler);
-    if cpp {
-        cmd.args(["-std=c++17", "-Wall", "-Wextra", "-Werror"]);
-    } else {
-        cmd.args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"]);
-    }
-    cmd.arg("-O1")
-        .arg("-g")
-        .arg("-I")
-        .arg(root().join("include"));
-    for s in sources {
-        cmd.arg(root().join(s));
-    }
-    cmd.arg("-o").arg(&exe);
-    let dir = libs();
-    match link {
-        Link::Static => {
-            cmd.arg(dir.join("libhall.a"));
-        }
-        Link::Shared => {
-            cmd.arg("-L")
-                .arg(dir)
-                .arg("-lhall")
-                .arg(format!("-Wl,-rpath,{}", dir.display()));
-        }
-    }
-    cmd.args(["-lpthread", "-ldl", "-lm"]);
-    let o = cmd.output().expect("run the C compiler");
-    assert!(
-        o.status.success(),
-        "compiling {sources:?} failed:\n{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    exe
-}
-
-fn run(exe: &Path, args: &[&str]) -> String {
-    let o = Command::new(exe)
-        .args(args)
-        .output()
-        .expect("run the C program");
-    let out = String::from_utf8_lossy(&o.stdout).into_owned();
-    assert!(
-        o.status.success(),
-        "{} {args:?} failed ({}):\n{out}{}",
-        exe.display(),
-        o.status,
-        String::from_utf8_lossy(&o.stderr)
-    );
-    out
-}
+use common::{Link, compile, run, work_dir};
 
 /// Reads a binary PPM (P6, maxval 255).
 fn read_ppm(path: &Path) -> (u32, u32, Vec<u8>) {
@@ -210,34 +132,4 @@ fn c_bad_input_program_gets_the_documented_statuses() {
     let exe = compile(&["tests/c/bad_input.c"], "bad_input", false, Link::Static);
     let out = run(&exe, &[]);
     print!("{out}");
-}
-
-/// The C host on a small render under valgrind: no errors, no definite leaks. CI installs
-/// valgrind; set HALL_SKIP_VALGRIND=1 to skip on a machine without it (the test then fails
-/// loudly otherwise, rather than passing by skipping).
-#[test]
-fn c_host_runs_clean_under_valgrind() {
-    if std::env::var_os("HALL_SKIP_VALGRIND").is_some() {
-        println!("HALL_SKIP_VALGRIND set: valgrind run skipped");
-        return;
-    }
-    let exe = compile(&["examples/c/host.c"], "host_valgrind", false, Link::Static);
-    let ppm = work_dir().join("host_valgrind.ppm");
-    let o = Command::new("valgrind")
-        .args([
-            "--error-exitcode=99",
-            "--leak-check=full",
-            "--errors-for-leak-kinds=definite",
-            "--quiet",
-        ])
-        .arg(&exe)
-        .args([ppm.to_str().unwrap(), "24", "18", "1"])
-        .output()
-        .expect("valgrind is required (apt-get install valgrind), or set HALL_SKIP_VALGRIND=1");
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        o.status.success(),
-        "valgrind reported errors ({}):\n{err}",
-        o.status
-    );
 }

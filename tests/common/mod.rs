@@ -1,4 +1,6 @@
-//! Shared by the tests that build C and C++ programs against hall's C libraries.
+//! Shared by the tests that build C and C++ programs against hall's C libraries (here and in
+//! `tools/tests`, which include this file by path).
+#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -19,7 +21,7 @@ pub fn c_libs() -> &'static Path {
             .unwrap()
             .join("capi");
         let status = Command::new(env!("CARGO"))
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .current_dir(root())
             .args([
                 "rustc",
                 "--lib",
@@ -39,4 +41,92 @@ pub fn c_libs() -> &'static Path {
         assert!(dir.join("libhall.a").exists() && dir.join("libhall.so").exists());
         dir
     })
+}
+
+/// The hall repository's root: this package's directory, or its parent for the `tools` package
+/// (whose tests include this file too).
+pub fn root() -> &'static Path {
+    static ROOT: OnceLock<PathBuf> = OnceLock::new();
+    ROOT.get_or_init(|| {
+        let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+        here.ancestors()
+            .find(|d| d.join("include/hall.h").exists())
+            .expect("the hall repository root (with include/hall.h) above this package")
+            .to_path_buf()
+    })
+}
+
+pub fn work_dir() -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("capi-tests");
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn libs() -> &'static Path {
+    c_libs()
+}
+
+pub enum Link {
+    Static,
+    Shared,
+}
+
+pub fn compile(sources: &[&str], out: &str, cpp: bool, link: Link) -> PathBuf {
+    let exe = work_dir().join(out);
+    let compiler = if cpp {
+        std::env::var("CXX").unwrap_or_else(|_| "c++".into())
+    } else {
+        std::env::var("CC").unwrap_or_else(|_| "cc".into())
+    };
+    let mut cmd = Command::new(compiler);
+    if cpp {
+        cmd.args(["-std=c++17", "-Wall", "-Wextra", "-Werror"]);
+    } else {
+        cmd.args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"]);
+    }
+    cmd.arg("-O1")
+        .arg("-g")
+        .arg("-I")
+        .arg(root().join("include"));
+    for s in sources {
+        cmd.arg(root().join(s));
+    }
+    cmd.arg("-o").arg(&exe);
+    let dir = libs();
+    match link {
+        Link::Static => {
+            cmd.arg(dir.join("libhall.a"));
+        }
+        Link::Shared => {
+            cmd.arg("-L")
+                .arg(dir)
+                .arg("-lhall")
+                .arg(format!("-Wl,-rpath,{}", dir.display()));
+        }
+    }
+    cmd.args(["-lpthread", "-ldl", "-lm"]);
+    let o = cmd.output().expect("run the C compiler");
+    assert!(
+        o.status.success(),
+        "compiling {sources:?} failed:\n{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    exe
+}
+
+pub fn run(exe: &Path, args: &[&str]) -> String {
+    let o = Command::new(exe)
+        .args(args)
+        .output()
+        .expect("run the C program");
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        o.status.success(),
+        "{} {args:?} failed ({}):\n{out}{}",
+        exe.display(),
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
+    out
 }

@@ -1,13 +1,15 @@
 //! The Embree C++ host (`examples/embree/host.cpp`) against the Rust obvhs host
 //! (`examples/mesh.rs`): both build the same scene in code and must render the same image,
 //! mean absolute difference ≤ 1/255 and no channel off by more than 2/255 on ≥ 99.9 % of the
-//! pixels. Fails when Embree 3 is not installed (`.ci/run` installs it) unless HALL_SKIP_EMBREE=1
-//! asks to skip it, so it never passes by skipping unnoticed.
+//! pixels. Needs Embree 3 (Debian's libembree-dev): without it the test is reported ignored, with
+//! the install line (the build script decides), unless HALL_REQUIRE_SYSTEM_TESTS=1, which makes it
+//! run and fail.
 
 #[allow(dead_code)]
-#[path = "../examples/support/mod.rs"]
+#[path = "../../examples/support/mod.rs"]
 mod support;
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use hall::{Settings, Tracer};
@@ -24,7 +26,7 @@ fn embree_installed() -> bool {
 /// Builds the C libraries as a C++ project would (`cargo rustc ... --crate-type staticlib`) and
 /// links the host against the static one; returns the host's path.
 fn build_host() -> PathBuf {
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let manifest = common::root();
     let lib = common::c_libs().join("libhall.a");
     let exe = Path::new(env!("CARGO_TARGET_TMPDIR")).join("embree_host");
     let out = Command::new("c++")
@@ -71,18 +73,18 @@ fn read_ppm(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
 }
 
 #[test]
+#[cfg_attr(
+    not(hall_has_embree),
+    ignore = "needs Embree 3: apt-get install libembree-dev (HALL_REQUIRE_SYSTEM_TESTS=1 fails instead)"
+)]
 fn embree_host_renders_the_rust_hosts_image() {
-    if std::env::var_os("HALL_SKIP_EMBREE").is_some() {
-        println!("HALL_SKIP_EMBREE set: the Embree host comparison skipped");
-        return;
-    }
     assert!(
         embree_installed(),
-        "Embree 3 is not installed: apt-get install libembree-dev (`.ci/run` does), or set \
-         HALL_SKIP_EMBREE=1 to skip this comparison on purpose"
+        "Embree 3 is not installed (HALL_REQUIRE_SYSTEM_TESTS=1 asks for it): apt-get install \
+         libembree-dev"
     );
     let exe = build_host();
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let manifest = common::root();
     let tmp = Path::new(env!("CARGO_TARGET_TMPDIR"));
     let ppm = tmp.join("embree.ppm");
     let out = Command::new(&exe)
