@@ -18,9 +18,10 @@ USAGE: cargo run --release --example render -- [FLAGS]
   --samples N        stratified samples per pixel, a square number (default 4; 1 for timing)
   --depth N          maximum tree depth, primary ray = 0 (default 12, capped at 32)
   --epsilon E        cut branches whose weight is below E (default 0.0009765625)
-  --shader NAME      hall (default) or phong (the lecture's assignment equation)
+  --shader NAME      hall (default) or phong (Phong highlights in Whitted's tree)
   --offset NAME      robust (default) or fixed[:EPS] (EPS default 1e-4)
   --bottom NAME      what cut branches return: black (default), background or ambient
+  --scene NAME       default (default), glass (nested dielectrics) or diffuse (matte only)
   --scale S          multiply every length of the scene by S (default 1)
   --passes           also write one PNG per term of the equation at the first hit
                      (OUTPUT_<term>.png) and summed over the tree (OUTPUT_tree_<term>.png)
@@ -37,6 +38,7 @@ struct Args {
     settings: Settings,
     phong: bool,
     scale: f32,
+    scene: String,
     passes: bool,
     tree: Option<(u32, u32)>,
     output: PathBuf,
@@ -50,6 +52,7 @@ fn parse() -> Result<Args, String> {
         settings: Settings::default(),
         phong: false,
         scale: 1.0,
+        scene: "default".into(),
         passes: false,
         tree: None,
         output: PathBuf::from("hall.png"),
@@ -79,6 +82,15 @@ fn parse() -> Result<Args, String> {
             "--depth" => a.settings.max_depth = num(it.next(), "--depth")? as u32,
             "--epsilon" => a.settings.epsilon = num(it.next(), "--epsilon")? as f32,
             "--scale" => a.scale = num(it.next(), "--scale")? as f32,
+            "--scene" => {
+                a.scene = it.next().ok_or("--scene needs a value")?;
+                if !matches!(a.scene.as_str(), "default" | "glass" | "diffuse") {
+                    return Err(format!(
+                        "unknown scene {} (default, glass, diffuse)",
+                        a.scene
+                    ));
+                }
+            }
             "--shader" => match it.next().as_deref() {
                 Some("hall") => a.phong = false,
                 Some("phong") => a.phong = true,
@@ -137,7 +149,11 @@ fn par_pixels<T: Send>(w: u32, h: u32, f: impl Fn(u32, u32) -> T + Sync) -> Vec<
 }
 
 fn run<Sh: Shader>(a: &Args, tracer: Tracer<Sh>) -> Result<(), String> {
-    let (scene, camera) = shapes::default_scene(a.scale);
+    let (scene, camera) = match a.scene.as_str() {
+        "glass" => shapes::glass_scene(a.scale),
+        "diffuse" => shapes::diffuse_scene(a.scale),
+        _ => shapes::default_scene(a.scale),
+    };
     let (w, h) = (a.width, a.height);
     let start = Instant::now();
     // Without passes, trace the color alone (the same image, bit for bit, without the cost of

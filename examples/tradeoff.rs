@@ -17,8 +17,8 @@
 use hall::reference::render::Reference;
 use hall::shapes::{self, Camera, ListScene};
 use hall::{
-    Attenuation, Counters, Fresnel, HallShader, Offset, PhongShader, PowerMethod, Rgb, Settings,
-    Shader, SpecularLobe, Tracer, TransmissionLobe,
+    Attenuation, Counters, Fresnel, HallShader, Material, Offset, PhongShader, PowerMethod, Rgb,
+    Settings, Shader, SpecularLobe, Tracer, TransmissionLobe,
 };
 use plotters::prelude::*;
 use rayon::prelude::*;
@@ -249,6 +249,7 @@ fn model_configs() -> Vec<Config> {
 fn prepare(scene: &ListScene, c: &Config) -> ListScene {
     let mut s = scene.clone();
     s.map_materials(|m| {
+        let mut m = *m;
         let ior = m.ior;
         for (f, reflect) in [(&mut m.fsr, true), (&mut m.fst, false)] {
             if *f == Fresnel::Dielectric {
@@ -276,7 +277,9 @@ fn prepare(scene: &ListScene, c: &Config) -> ListScene {
             m.specular_lobe = SpecularLobe::Phong;
             m.transmission_lobe = TransmissionLobe::Phong;
         }
-    });
+        m
+    })
+    .expect("a configuration keeps the materials valid");
     s
 }
 
@@ -445,9 +448,11 @@ fn glass_outliers(configs: &[Config], size: (u32, u32), spp: u32) -> GlassOutlie
     let with_checker = measure(&g, &gc);
     for s in &mut g.shapes {
         if let shapes::Shape::Plane(p) = s
-            && let shapes::Surface::Checker { a, .. } = p.surface
+            && let shapes::Surface::Checker { material, a, .. } = p.surface
         {
-            p.surface = shapes::Surface::Uniform(a);
+            // The board's own Fdr is its even squares' color: the floor all in that color.
+            assert_eq!(g.materials.get(material).map(|m| m.fdr), Some(a));
+            p.surface = shapes::Surface::Uniform(material);
         }
     }
     let uniform = measure(&g, &gc);
@@ -695,10 +700,12 @@ fn acne(a: &Args, path: &std::path::Path, md: &mut String) -> DrawResult {
     };
     let scene_at = |s: f32| {
         let (mut sc, cam) = shapes::default_scene(s);
-        sc.map_materials(|m| {
-            m.tt = Attenuation::None;
-            m.tr = Attenuation::None;
-        });
+        sc.map_materials(|m| Material {
+            tt: Attenuation::None,
+            tr: Attenuation::None,
+            ..*m
+        })
+        .expect("clear materials are valid");
         (sc, cam)
     };
     let srgb = |img: &Image| -> Vec<[u8; 3]> {

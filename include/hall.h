@@ -6,8 +6,10 @@
  *
  * Conventions: every direction points away from the surface (N, L to the light, V to the
  * viewer). Pure helpers return values; fallible functions return a hall_status, write outputs
- * only on success, and take enum values as uint32_t. No global state: every function is
- * thread-safe and re-entrant. Link with -lhall (static: also -lpthread -ldl -lm).
+ * only on success, take enum values as uint32_t, and (those that trace or prepare) fill an
+ * optional hall_error with the detail. No global state: every function is thread-safe and
+ * re-entrant. Check hall_abi_version() == HALL_ABI_VERSION at start-up. Link with -lhall
+ * (static: also -lpthread -ldl -lm).
  */
 
 #ifndef HALL_H
@@ -19,10 +21,13 @@
 #include <stdint.h>
 #include <stdlib.h>
 #define HALL_VERSION_MAJOR 0
-#define HALL_VERSION_MINOR 2
+#define HALL_VERSION_MINOR 3
 #define HALL_VERSION_PATCH 0
 
-/* The lecture's table of refractive indices (hall::ior in Rust). */
+/* The C ABI version this header describes; compare with hall_abi_version(). */
+#define HALL_ABI_VERSION 1
+
+/* Common refractive indices (hall::ior in Rust). */
 #define HALL_IOR_VACUUM 1.0f
 #define HALL_IOR_AIR 1.00029f
 #define HALL_IOR_WATER 1.33f
@@ -62,12 +67,108 @@ enum hall_status
   HALL_STATUS_CALLBACK_FAILED = 5,
   // hall panicked internally (a bug in hall); the call had no effect.
   HALL_STATUS_PANIC = 6,
+  // A batch was valid and traced, and every result was written, but at least one ray
+  // failed: each result's `status` and `detail` say which and why. (The other failure
+  // statuses from a batch mean the call was rejected and nothing was written.)
+  HALL_STATUS_RAYS_FAILED = 7,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
 typedef enum hall_status hall_status;
 #else
 typedef uint32_t hall_status;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+// The check that failed. The numeric values are the C ABI's `hall_detail` codes (0 is "no
+// detail"), stable within ABI version 1; later versions only add values.
+enum hall_detail
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  // Settings: ε is negative, NaN or infinite.
+  HALL_DETAIL_EPSILON = 1,
+  // Settings: a fixed offset is negative, NaN, or beyond
+  // [`MAX_COORDINATE`](crate::scene::MAX_COORDINATE).
+  HALL_DETAIL_FIXED_OFFSET = 2,
+  // Settings: the outside medium's index is not positive and finite.
+  HALL_DETAIL_OUTSIDE_INDEX = 3,
+  // Settings: the outside medium's attenuation has a negative or non-finite channel.
+  HALL_DETAIL_OUTSIDE_ATTENUATION = 4,
+  // Settings: an enum-valued field (C) holds a value outside its enum.
+  HALL_DETAIL_SETTINGS_VALUE = 5,
+  // C: a struct's `size` field is neither 0 (where that means the defaults) nor the size this
+  // library knows: the host was built against another version of `hall.h`.
+  HALL_DETAIL_STRUCT_SIZE = 6,
+  // C: a `reserved` field is not 0.
+  HALL_DETAIL_RESERVED = 7,
+  // C: a count does not fit: a batch of more than `UINT32_MAX` rays, a table of more than
+  // `UINT32_MAX` materials.
+  HALL_DETAIL_COUNT = 8,
+  // A primary ray's origin is not finite, or a coordinate is beyond
+  // [`MAX_COORDINATE`](crate::scene::MAX_COORDINATE).
+  HALL_DETAIL_RAY_ORIGIN = 10,
+  // A primary ray's direction is zero or not finite.
+  HALL_DETAIL_RAY_DIRECTION = 11,
+  // A material coefficient (ksr, kst, kdr) is negative or not finite.
+  HALL_DETAIL_MATERIAL_COEFFICIENT = 20,
+  // A material color (Fdr, a constant Fresnel, F0, an attenuation) has a negative or
+  // non-finite channel.
+  HALL_DETAIL_MATERIAL_COLOR = 21,
+  // A material exponent is negative or NaN.
+  HALL_DETAIL_MATERIAL_EXPONENT = 22,
+  // A material's refractive index (or a conductor's) is not positive and finite.
+  HALL_DETAIL_MATERIAL_INDEX = 23,
+  // A material field (C) holds a value outside its enum.
+  HALL_DETAIL_MATERIAL_VALUE = 24,
+  // A Schlick F0 has a channel above 1 (a reflectance at normal incidence cannot exceed 1:
+  // above it, 1 − F would transmit a negative amount).
+  HALL_DETAIL_MATERIAL_REFLECTANCE = 25,
+  // A light's position is not finite, or a coordinate is beyond
+  // [`MAX_COORDINATE`](crate::scene::MAX_COORDINATE).
+  HALL_DETAIL_LIGHT_POSITION = 30,
+  // A directional light's direction is zero or not finite.
+  HALL_DETAIL_LIGHT_DIRECTION = 31,
+  // A light's intensity has a negative or non-finite channel.
+  HALL_DETAIL_LIGHT_INTENSITY = 32,
+  // A light field (C) holds a value outside its enum.
+  HALL_DETAIL_LIGHT_VALUE = 33,
+  // The scene's ambient light has a negative or non-finite channel.
+  HALL_DETAIL_AMBIENT = 40,
+  // The scene's background radiance has a negative or non-finite channel.
+  HALL_DETAIL_BACKGROUND = 41,
+  // An occlusion query returned a negative or non-finite transmittance.
+  HALL_DETAIL_TRANSMITTANCE = 42,
+  // A hit's distance t is NaN, zero, negative or infinite.
+  HALL_DETAIL_HIT_DISTANCE = 50,
+  // A hit's distance is beyond the ray's `t_max`.
+  HALL_DETAIL_HIT_BEYOND_T_MAX = 51,
+  // A hit point is not finite, or a coordinate is beyond
+  // [`MAX_COORDINATE`](crate::scene::MAX_COORDINATE).
+  HALL_DETAIL_HIT_POINT = 52,
+  // A hit's error bound is negative, NaN, or above
+  // [`MAX_RELATIVE_ERROR`](crate::scene::MAX_RELATIVE_ERROR) of the magnitudes the point was
+  // computed from.
+  HALL_DETAIL_HIT_ERROR_BOUND = 53,
+  // A hit's geometric normal is zero or not finite.
+  HALL_DETAIL_GEOMETRIC_NORMAL = 54,
+  // A hit's shading normal is zero or not finite.
+  HALL_DETAIL_SHADING_NORMAL = 55,
+  // A hit names a material past the end of the table.
+  HALL_DETAIL_MATERIAL_ID = 56,
+  // A hit's diffuse override has a negative or non-finite channel.
+  HALL_DETAIL_DIFFUSE_OVERRIDE = 57,
+  // C: a hit's `flags` has a bit set that this library does not know.
+  HALL_DETAIL_HIT_FLAGS = 58,
+  // A scene callback (C) returned a value outside its contract.
+  HALL_DETAIL_CALLBACK_RESULT = 60,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum hall_detail hall_detail;
+#else
+typedef uint32_t hall_detail;
 #endif // __STDC_VERSION__ >= 202311L
 #endif // __cplusplus
 
@@ -273,7 +374,7 @@ enum hall_shader
  {
   // Hall & Greenberg, as each material chooses its Fresnel factors and lobes.
   HALL_SHADER_HALL = 0,
-  // The lecture's assignment equation: Phong lobes, Fresnel at normal incidence.
+  // Phong highlights in Whitted's tree, Fresnel at normal incidence.
   HALL_SHADER_PHONG = 1,
 };
 #ifndef __cplusplus
@@ -283,6 +384,58 @@ typedef enum hall_shader hall_shader;
 typedef uint32_t hall_shader;
 #endif // __STDC_VERSION__ >= 202311L
 #endif // __cplusplus
+
+// Bits of `hall_hit::flags`.
+enum hall_hit_flag
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  // `diffuse` holds this hit's diffuse color, replacing its material's `fdr` here (a
+  // texture lookup, a checkerboard square).
+  HALL_HIT_FLAG_DIFFUSE = 1,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum hall_hit_flag hall_hit_flag;
+#else
+typedef uint32_t hall_hit_flag;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+// The kind of a ray in the tree, as hosts and errors see it.
+enum hall_ray_kind
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  // The ray from the eye (depth 0).
+  HALL_RAY_KIND_PRIMARY = 0,
+  // A mirror-direction ray.
+  HALL_RAY_KIND_REFLECTION = 1,
+  // A refracted ray.
+  HALL_RAY_KIND_TRANSMISSION = 2,
+  // A shadow ray toward a light (an occlusion query, or the default walk's closest-hit
+  // queries along it).
+  HALL_RAY_KIND_SHADOW = 3,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum hall_ray_kind hall_ray_kind;
+#else
+typedef uint32_t hall_ray_kind;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+// A prepared scene: the host's callbacks and `user_data`, and its material table and lights,
+// validated and converted once by `hall_scene_new`. Free with `hall_scene_free`. Immutable
+// once made: to change a material or a light, prepare a new scene. One scene may serve every
+// thread (the callbacks are then called from those threads).
+typedef struct hall_scene hall_scene;
+
+// The prepared tracer: validated settings and the chosen shader. Create with `hall_tracer_new`,
+// free with `hall_tracer_free`. Immutable once made: one tracer may serve every thread.
+typedef struct hall_tracer hall_tracer;
 
 // A 3-vector of floats: a point (scene units) or a direction.
 typedef struct hall_vec3 {
@@ -303,6 +456,89 @@ typedef struct hall_rgb {
   // Blue channel.
   float b;
 } hall_rgb;
+
+// A ray: origin + t·direction for t in (0, t_max].
+//
+// Hall passes rays to the callbacks with a unit direction, a finite origin and their place in
+// the tree: `kind` (a `hall_ray_kind` value), `depth` (the primary ray is 0; a shadow ray has
+// the depth of the hit it leaves) and `primary` (the index, in the batch, of the primary ray
+// whose tree this ray belongs to, within that call: add the batch's first pixel for a pixel
+// id). For the primary rays a host
+// passes in, only `origin` and `direction` are read (the direction is normalized by hall).
+typedef struct hall_ray {
+  // Where the ray starts (scene units).
+  struct hall_vec3 origin;
+  // Direction of travel.
+  struct hall_vec3 direction;
+  // The largest distance of interest (infinity, or the distance to a light for shadow rays).
+  float t_max;
+  // A `hall_ray_kind` value.
+  uint32_t kind;
+  // The ray's depth in the tree.
+  uint32_t depth;
+  // The index of its primary ray in the batch (0 for `hall_trace`); a host that traces one
+  // batch per row adds the row's first pixel for a pixel id.
+  uint32_t primary;
+} hall_ray;
+
+// What the host's closest-hit callback reports. hall zeroes it before each call, so a host that
+// fills only the fields it knows leaves the rest at their defaults.
+typedef struct hall_hit {
+  // Distance along the ray, in (0, t_max]. A hit at exactly t_max is accepted, because
+  // intersectors such as Embree treat the far end of the interval as inclusive; a NaN, zero,
+  // negative or infinite distance, or one past t_max, is an invalid hit.
+  float t;
+  // The hit point, computed from the surface where possible (e.g. from barycentrics).
+  struct hall_vec3 point;
+  // Geometric normal toward the surface's outside (any length > 0; hall normalizes it).
+  struct hall_vec3 geometric_normal;
+  // Shading normal (interpolated), toward the outside (any length > 0; hall normalizes it).
+  struct hall_vec3 shading_normal;
+  // Index into the scene's material table.
+  uint32_t material;
+  // A bound on the absolute error of each component of `point` (scene units), or 0 when
+  // unknown. With a bound, secondary rays are offset by it (scale invariant); without,
+  // by Wächter & Binder's ulp offset.
+  float error;
+  // `hall_hit_flag` bits: `HALL_HIT_FLAG_DIFFUSE` says `diffuse` is set. Unknown bits are an
+  // invalid hit.
+  uint32_t flags;
+  // With `HALL_HIT_FLAG_DIFFUSE`: this point's diffuse color (linear RGB, finite, ≥ 0),
+  // replacing the material's `fdr`.
+  struct hall_rgb diffuse;
+  // Zero: room for later fields (0 will keep today's meaning).
+  uint32_t reserved[4];
+} hall_hit;
+
+// Closest-hit callback: find the closest hit of `*ray` with 0 < t ≤ ray->t_max. Return 1 and
+// fill `*hit` on a hit, 0 on a miss, a negative value on failure (the trace then stops with
+// `HALL_STATUS_CALLBACK_FAILED`; any other value is `HALL_STATUS_INVALID_HIT`). `ray` and `hit`
+// are valid only during the call. May be called from several threads at once when the host
+// traces from several threads; must not unwind or longjmp.
+typedef int32_t (*hall_intersect_fn)(void *user_data,
+                                     const struct hall_ray *ray,
+                                     struct hall_hit *hit);
+
+// Occlusion callback for shadow rays (optional): write to `*transmittance` the light that gets
+// through along `*ray` from t = 0 to ray->t_max: black as soon as an opaque surface is hit
+// (end the query there: an any-hit query), white when nothing is in the way, the product of the
+// filters of transmissive occluders otherwise (`hall_shadow_filter` computes a crossing's
+// filter; shadow rays are not refracted). Return 0 on success, a negative value on failure
+// (`HALL_STATUS_CALLBACK_FAILED`); a positive value is outside the contract and stops the trace
+// with `HALL_STATUS_INVALID_HIT` (it is not a way to say "occluded"). Channels above 1 are
+// taken as 1; a NaN, infinite or negative channel is `HALL_STATUS_INVALID_HIT`. When NULL,
+// hall walks the ray with the closest-hit callback, checking each hit as the tree does.
+typedef int32_t (*hall_occlusion_fn)(void *user_data,
+                                     const struct hall_ray *ray,
+                                     struct hall_rgb *transmittance);
+
+// Background callback (optional): write the radiance of a ray leaving the scene in unit
+// direction `direction` to `*radiance` (which holds the scene's `background` color on entry).
+// A NaN, infinite or negative channel is `HALL_STATUS_INVALID_HIT`. When NULL, hall uses the
+// scene's `background` color.
+typedef void (*hall_background_fn)(void *user_data,
+                                   struct hall_vec3 direction,
+                                   struct hall_rgb *radiance);
 
 // A material's Fresnel choice. `kind` is a `hall_fresnel_kind` value; `color` is used by
 // CONSTANT (the color) and SCHLICK_F0 (F0); `eta` and `k` by CONDUCTOR.
@@ -360,6 +596,72 @@ typedef struct hall_material {
   uint32_t transmission_lobe;
 } hall_material;
 
+// A light. `kind` is a `hall_light_kind` value; `vector` is the position of a point light or
+// the direction toward a directional one; `falloff` a `hall_falloff` value (point lights).
+typedef struct hall_light {
+  // A `hall_light_kind` value.
+  uint32_t kind;
+  // Position (POINT) or direction toward the light (DIRECTIONAL).
+  struct hall_vec3 vector;
+  // Color and intensity.
+  struct hall_rgb intensity;
+  // A `hall_falloff` value.
+  uint32_t falloff;
+} hall_light;
+
+// What `hall_scene_new` prepares a scene from: the host's callbacks with `user_data` passed
+// first, the material table hits index, the lights and the environment. hall copies the
+// tables (validated and converted) and keeps `user_data` and the callbacks; the host may free
+// or reuse its arrays once `hall_scene_new` returns. `materials` and `lights` may be NULL only
+// when their count is 0.
+typedef struct hall_scene_desc {
+  // `sizeof(hall_scene_desc)`: the version of the header the host was built with.
+  uint32_t size;
+  // Zero.
+  uint32_t reserved;
+  // Passed as the first argument of every callback.
+  void *user_data;
+  // Closest hit (required).
+  hall_intersect_fn intersect;
+  // Shadow-ray occlusion (optional).
+  hall_occlusion_fn occlusion;
+  // Background radiance by direction (optional).
+  hall_background_fn background_fn;
+  // The material table hits index into.
+  const struct hall_material *materials;
+  // Number of materials (at most `UINT32_MAX`).
+  size_t material_count;
+  // The lights.
+  const struct hall_light *lights;
+  // Number of lights.
+  size_t light_count;
+  // Ambient light Ia (finite, ≥ 0).
+  struct hall_rgb ambient;
+  // Background radiance when `background_fn` is NULL (finite, ≥ 0).
+  struct hall_rgb background;
+} hall_scene_desc;
+
+// What went wrong, in detail, for the entry points that take a `hall_error *` (which may be
+// NULL). Written on every return, success included (then all zero but `index`).
+typedef struct hall_error {
+  // The status the call returned; for a batch that returned `HALL_STATUS_RAYS_FAILED`, the
+  // first failed ray's own status (`HALL_STATUS_INVALID_HIT`, `HALL_STATUS_CALLBACK_FAILED`,
+  // …).
+  hall_status status;
+  // A `hall_detail` value: which check failed (0: no detail, as for a NULL pointer or a
+  // callback that reported failure). `hall_detail_str` names it.
+  uint32_t detail;
+  // A `hall_ray_kind` value: the kind of the ray whose answer failed the check (meaningful
+  // for `HALL_STATUS_INVALID_HIT` and `HALL_STATUS_CALLBACK_FAILED`; 0 otherwise, which is
+  // also `HALL_RAY_KIND_PRIMARY`: read it with the status). `hall_ray_kind_str` names it.
+  uint32_t ray_kind;
+  // That ray's depth (the primary ray is 0).
+  uint32_t depth;
+  // The index of the offending entry: the material or light in the table given to
+  // `hall_scene_new`, or the first failed ray in a batch; `UINT64_MAX` when none applies.
+  uint64_t index;
+} hall_error;
+
 // The local frame of a shading point: `n` the unit normal facing the viewer (n·v ≥ 0), `v`
 // the unit direction to the viewer, `eta_v` the index on the viewer's side, `eta_t` the index
 // on the far side. `hall_shading_geometry_facing` builds one from an outward normal.
@@ -373,19 +675,6 @@ typedef struct hall_shading_geometry {
   // Index of the medium on the far side.
   float eta_t;
 } hall_shading_geometry;
-
-// A light. `kind` is a `hall_light_kind` value; `vector` is the position of a point light or
-// the direction toward a directional one; `falloff` a `hall_falloff` value (point lights).
-typedef struct hall_light {
-  // A `hall_light_kind` value.
-  uint32_t kind;
-  // Position (POINT) or direction toward the light (DIRECTIONAL).
-  struct hall_vec3 vector;
-  // Color and intensity.
-  struct hall_rgb intensity;
-  // A `hall_falloff` value.
-  uint32_t falloff;
-} hall_light;
 
 // The six terms of the equation kept apart, each already weighted by its coefficient, and
 // their sum.
@@ -406,15 +695,19 @@ typedef struct hall_terms {
   struct hall_rgb total;
 } hall_terms;
 
-// The tracer's settings; `hall_settings_default` gives the defaults.
+// The tracer's settings; `hall_settings_default()` gives the defaults. A zeroed struct (`size`
+// 0) also means the defaults; with `size = sizeof(hall_settings)` every field is taken as
+// given, so ε = 0 and depth 0 are expressible.
 typedef struct hall_settings {
-  // Deepest level traced; the primary ray is 0. Capped at 32.
+  // `sizeof(hall_settings)`, or 0 for the defaults (every other field ignored).
+  uint32_t size;
+  // Deepest level traced; the primary ray is 0. Capped at `HALL_MAX_DEPTH_CAP`.
   uint32_t max_depth;
   // A branch is traced only if its weight is above zero and at least epsilon (≥ 0, finite).
   float epsilon;
   // A `hall_offset` value.
   uint32_t offset;
-  // The distance of HALL_OFFSET_FIXED (≥ 0, finite).
+  // The distance of `HALL_OFFSET_FIXED` (≥ 0, finite).
   float fixed_offset;
   // A `hall_bottom` value.
   uint32_t bottom;
@@ -422,105 +715,12 @@ typedef struct hall_settings {
   uint32_t shader;
   // Index of the medium around everything (air 1.00029 by default).
   float outside_ior;
-  // Attenuation of the outside medium.
+  // Attenuation of the outside medium (its `value` finite and ≥ 0).
   struct hall_attenuation outside_attenuation;
-  // 0 (the default, and what a zeroed struct holds): the result carries the six terms apart
-  // (`terms`, `first_hit`) and the `background`. 1: the color and counters alone, for a
-  // host that writes no render passes (the same tree and the same color, bit for bit, with
-  // 1–2 % less work); those three fields are then zero. Any other value is
-  // `HALL_STATUS_INVALID_ARGUMENT`.
-  uint32_t color_only;
+  // The most rays one primary ray's tree may cast (all kinds together); past it, branches
+  // are cut as ε cuts them (`hall_counters.cut_by_budget`). 65,536 by default; 0: no budget.
+  uint32_t ray_budget;
 } hall_settings;
-
-// A ray: origin + t·direction for t in (0, t_max) (a hit reported at exactly t_max is
-// accepted too, see `hall_hit::t`). `direction` is unit length when hall passes a ray to a
-// callback; a primary ray's direction is normalized by hall and its `t_max` ignored.
-typedef struct hall_ray {
-  // Where the ray starts (scene units).
-  struct hall_vec3 origin;
-  // Direction of travel.
-  struct hall_vec3 direction;
-  // The largest distance of interest (infinity, or the distance to a light for shadow rays).
-  float t_max;
-} hall_ray;
-
-// What the host's closest-hit callback reports.
-typedef struct hall_hit {
-  // Distance along the ray, in (0, t_max]. A hit at exactly t_max is accepted, because
-  // intersectors such as Embree treat the far end of the interval as inclusive; a NaN, zero,
-  // negative or infinite distance, or one past t_max, is an invalid hit.
-  float t;
-  // The hit point, computed from the surface where possible (e.g. from barycentrics).
-  struct hall_vec3 point;
-  // Geometric normal toward the surface's outside (any length > 0; hall normalizes it).
-  struct hall_vec3 geometric_normal;
-  // Shading normal (interpolated), toward the outside (any length > 0; hall normalizes it).
-  struct hall_vec3 shading_normal;
-  // Index into the scene's material table.
-  uint32_t material;
-  // A bound on the absolute error of each component of `point` (scene units), or 0 when
-  // unknown. With a bound, secondary rays are offset by it (scale invariant); without,
-  // by Wächter & Binder's ulp offset.
-  float error;
-} hall_hit;
-
-// Closest-hit callback: find the closest hit of `*ray` with 0 < t < ray->t_max (t = t_max is
-// also accepted, for intersectors whose interval is inclusive). Return 1 and
-// fill `*hit` on a hit, 0 on a miss, a negative value on failure (the trace then stops with
-// `HALL_STATUS_CALLBACK_FAILED`). `ray` and `hit` are valid only during the call. May be called
-// from several threads at once when the host traces from several threads; must not unwind or
-// longjmp.
-typedef int32_t (*hall_intersect_fn)(void *user_data,
-                                     const struct hall_ray *ray,
-                                     struct hall_hit *hit);
-
-// Occlusion callback for shadow rays (optional): write to `*transmittance` the light that gets
-// through along `*ray` from t = 0 to ray->t_max: black as soon as an opaque surface is hit
-// (end the query there: an any-hit query), white when nothing is in the way, the product of the
-// filters of transmissive occluders otherwise (`hall_shadow_filter` computes a crossing's
-// filter; shadow rays are not refracted). Return 0 on success, a negative value on failure
-// (`HALL_STATUS_CALLBACK_FAILED`); a positive value is outside the contract and stops the trace
-// with `HALL_STATUS_INVALID_HIT` (it is not a way to say "occluded"). Channels above 1 are
-// taken as 1; a NaN, infinite or negative channel stops the trace with
-// `HALL_STATUS_INVALID_HIT`. When NULL, hall walks the ray with the closest-hit callback.
-typedef int32_t (*hall_occlusion_fn)(void *user_data,
-                                     const struct hall_ray *ray,
-                                     struct hall_rgb *transmittance);
-
-// Background callback (optional): write the radiance of a ray leaving the scene in unit
-// direction `direction` to `*radiance` (which holds the scene's `background` color on entry).
-// A NaN, infinite or negative channel stops the trace with `HALL_STATUS_INVALID_HIT`. When
-// NULL, hall uses the scene's `background` color.
-typedef void (*hall_background_fn)(void *user_data,
-                                   struct hall_vec3 direction,
-                                   struct hall_rgb *radiance);
-
-// The host's scene: callbacks over its geometry with `user_data` passed first, the material
-// table the hits index, the lights and the environment. hall reads it during a call and keeps
-// nothing; the host owns all the memory. `materials` and `lights` may be NULL only when their
-// count is 0.
-typedef struct hall_scene {
-  // Passed as the first argument of every callback.
-  void *user_data;
-  // Closest hit (required).
-  hall_intersect_fn intersect;
-  // Shadow-ray occlusion (optional).
-  hall_occlusion_fn occlusion;
-  // Background radiance by direction (optional).
-  hall_background_fn background_fn;
-  // The material table hits index into.
-  const struct hall_material *materials;
-  // Number of materials.
-  size_t material_count;
-  // The lights.
-  const struct hall_light *lights;
-  // Number of lights.
-  size_t light_count;
-  // Ambient light Ia.
-  struct hall_rgb ambient;
-  // Background radiance when `background_fn` is NULL.
-  struct hall_rgb background;
-} hall_scene;
 
 // What a trace did.
 typedef struct hall_counters {
@@ -538,39 +738,63 @@ typedef struct hall_counters {
   uint64_t cut_by_epsilon;
   // Branches cut by the depth limit.
   uint64_t cut_by_depth;
+  // Branches cut by the ray budget.
+  uint64_t cut_by_budget;
   // Sum of the weights of cut branches.
   double cut_weight;
   // Deepest level of any ray cast.
   uint32_t deepest;
-  // Always 0.
+  // Zero.
   uint32_t reserved;
 } hall_counters;
 
-// The result of tracing one ray.
+// The result of tracing one ray with its breakdowns (`hall_trace`, `hall_trace_batch`).
 typedef struct hall_trace_result {
-  // The ray's color (linear RGB): the sum of `terms` plus `background` (unless the settings
-  // asked for `color_only`: those are then zero, and the color is the same).
+  // The ray's color (linear RGB): the sum of `terms` plus `background`.
   struct hall_rgb color;
-  // The six terms summed over the tree, each node's weighted by its path (zero with
-  // `color_only`).
+  // The six terms summed over the tree, each node's weighted by its path.
   struct hall_terms terms;
   // The six terms of the equation at the first hit (the subtrees as the two
-  // from-other-surfaces terms); zero with `color_only`.
+  // from-other-surfaces terms).
   struct hall_terms first_hit;
-  // Background seen directly by a primary ray that hit nothing; zero with `color_only`.
+  // Background seen directly by a primary ray that hit nothing.
   struct hall_rgb background;
   // What the trace did.
   struct hall_counters counters;
-  // This ray's status (in a batch; `HALL_STATUS_OK` from `hall_trace`).
+  // First-hit output: the distance along the primary ray (0 when it hit nothing).
+  float first_distance;
+  // First-hit output: the unit shading normal there, outward (zero when it hit nothing).
+  struct hall_vec3 first_normal;
+  // First-hit output: the material index there (`UINT32_MAX` when it hit nothing).
+  uint32_t first_material;
+  // This ray's status (`HALL_STATUS_OK`, or why this ray of a batch failed).
   hall_status status;
-  // Always 0 (it names the struct's tail padding, so that every byte of a result is
-  // written and a host may compare or hash results whole).
-  uint32_t reserved;
+  // A `hall_detail` value for a failed ray (0 otherwise).
+  uint32_t detail;
+  // The `hall_ray_kind` of the ray whose answer failed (0 otherwise).
+  uint32_t ray_kind;
+  // That ray's depth (0 otherwise).
+  uint32_t depth;
+  // Zero: room for later fields. Every byte of a result is written, so a host may compare or
+  // hash results whole.
+  uint32_t reserved[3];
 } hall_trace_result;
 
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
+
+// Returns the library's C ABI version (1): compare it with the header's `HALL_ABI_VERSION`.
+uint32_t hall_abi_version(void);
+
+// Returns a static, NUL-terminated English description of a `hall_detail` code. Never NULL:
+// 0 gives "no detail", unknown codes "unknown detail". Owned by hall, valid for the life of
+// the program.
+const char *hall_detail_str(uint32_t detail);
+
+// Returns a static, NUL-terminated name for a `hall_ray_kind` value ("primary", "reflected",
+// "transmitted", "shadow"); "unknown ray kind" otherwise. Never NULL.
+const char *hall_ray_kind_str(uint32_t kind);
 
 // Returns a static, NUL-terminated English name for a status code. Never NULL: unknown codes
 // give "unknown status". The string is owned by hall and valid for the life of the program.
@@ -580,14 +804,14 @@ const char *hall_status_str(uint32_t status);
 // hall. Never NULL.
 const char *hall_version(void);
 
-// Returns the half vector H = (V + L)/|V + L|, unit length; the zero vector when l = −v (no
-// half vector), when the sum underflows, or when an input is NaN or infinite. `v` (to the
-// viewer) and `l` (to the light) should be unit length.
+// Returns the half vector H = (V + L)/|V + L|, unit length, of `v` (to the viewer) and `l` (to
+// the light), each normalized here first (any non-zero length). The zero vector when either is
+// zero or not finite, or when l = −v (no half vector).
 struct hall_vec3 hall_half_vector(struct hall_vec3 v, struct hall_vec3 l);
 
-// Returns the mirror direction R = 2(N·V)N − V, pointing away from the surface like `v`.
-// `n` is normalized here (a zero or non-finite `n` gives the zero vector); `v` may have any
-// length. NaN in `v` gives NaN components.
+// Returns the mirror direction R = 2(N·V)N − V, pointing away from the surface like `v`, of
+// `v`'s length. `n` is normalized here (a zero or non-finite `n` gives the zero vector); `v` may
+// have any finite length (up to FLT_MAX: no overflow). NaN in `v` gives NaN components.
 struct hall_vec3 hall_reflect(struct hall_vec3 v, struct hall_vec3 n);
 
 // Computes the Snell transmission direction for `v` (pointing away from the surface, into the
@@ -655,6 +879,90 @@ float hall_fresnel_conductor(float cos_i, float eta_i, float eta, float k);
 // `out` must be NULL or point to 3 writable bytes.
 void hall_rgb_to_srgb8(struct hall_rgb c, uint8_t *out);
 
+// Prepares a scene from `*desc` and writes it to `*out`: validates and converts every
+// material and light once (so tracing costs the same whatever the table's size), and keeps the
+// callbacks and `user_data`. An invalid entry is rejected even if no ray would ever hit it.
+//
+// Returns `HALL_STATUS_OK`; `HALL_STATUS_NULL_ARGUMENT` (NULL `desc` or `out`, a NULL
+// `intersect`, a NULL table with a non-zero count); `HALL_STATUS_INVALID_MATERIAL` (a material
+// failed `hall_material_validate`: `error->index` is its index, `error->detail` why);
+// `HALL_STATUS_INVALID_ARGUMENT` (a light failed `hall_light_validate`, with its index; a bad
+// ambient or background; more than `UINT32_MAX` materials; a `size` other than
+// `sizeof(hall_scene_desc)`, or a non-zero `reserved`). `*out` is written only on success.
+//
+// # Safety
+// `desc` NULL or readable, its table pointers valid for their counts during the call; `out`
+// writable; `error` NULL or writable. The callbacks and `user_data` must stay valid until the
+// scene is freed.
+hall_status hall_scene_new(const struct hall_scene_desc *desc,
+                           struct hall_scene **out,
+                           struct hall_error *error);
+
+// Frees a scene from `hall_scene_new`. NULL is ignored.
+//
+// # Safety
+// `scene` must be NULL or a scene from `hall_scene_new` not yet freed, and no call may be using
+// it.
+void hall_scene_free(struct hall_scene *scene);
+
+// Returns the number of bytes a prepared scene holds (its material table and lights, and the
+// scene itself); 0 for NULL.
+//
+// # Safety
+// `scene` must be NULL or a live scene from `hall_scene_new`.
+size_t hall_scene_bytes(const struct hall_scene *scene);
+
+// Writes the filter a transmissive occluder applies to a shadow ray crossing its surface at
+// incidence cosine `cos_i` (kst·Fst; black for an opaque material), for hosts that implement
+// the occlusion callback themselves (`hall_scene_shadow_filter` does the same for a material
+// of a prepared scene, without converting it per call). The indices are vacuum outside and the
+// material's inside. `entering` is 1 when the ray enters the material, 0 when it
+// leaves.
+//
+// Returns `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT`, `HALL_STATUS_INVALID_MATERIAL` or
+// `HALL_STATUS_INVALID_ARGUMENT` (NaN `cos_i`, `entering` other than 0 or 1); `*out` is written
+// only on success.
+//
+// # Safety
+// `m` must be NULL or readable, `out` NULL or writable.
+hall_status hall_shadow_filter(const struct hall_material *m,
+                               float cos_i,
+                               uint32_t entering,
+                               struct hall_rgb *out);
+
+// Writes the filter a transmissive occluder of the prepared scene applies to a shadow ray
+// crossing its surface: as `hall_shadow_filter` for the scene's material `material`, without
+// converting or checking a material per call (the table was validated by `hall_scene_new`).
+// The indices are taken as vacuum outside and the material's inside, as the default occlusion
+// walk takes them (shadow rays track no media).
+//
+// Returns `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT`, or `HALL_STATUS_INVALID_ARGUMENT` (a
+// material index past the table, a NaN `cos_i`, `entering` other than 0 or 1); `*out` is
+// written only on success.
+//
+// # Safety
+// `scene` a live scene from `hall_scene_new`; `out` NULL or writable.
+hall_status hall_scene_shadow_filter(const struct hall_scene *scene,
+                                     uint32_t material,
+                                     float cos_i,
+                                     uint32_t entering,
+                                     struct hall_rgb *out);
+
+// Writes the attenuation Tt^D (or Glassner's 1/(1 + aD)) of a segment of length `distance`
+// inside the prepared scene's material `material`: what an occlusion callback multiplies in
+// between entering and leaving a transmissive occluder, as the default walk does.
+//
+// Returns `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT`, or `HALL_STATUS_INVALID_ARGUMENT` (a
+// material index past the table, a NaN or negative `distance`); `*out` is written only on
+// success.
+//
+// # Safety
+// `scene` a live scene from `hall_scene_new`; `out` NULL or writable.
+hall_status hall_scene_attenuation(const struct hall_scene *scene,
+                                   uint32_t material,
+                                   float distance,
+                                   struct hall_rgb *out);
+
 // Writes a preset material to `*out`. `color` is the diffuse color of MATTE and PLASTIC and
 // ignored otherwise.
 //
@@ -668,11 +976,21 @@ hall_status hall_material_preset(uint32_t preset, struct hall_rgb color, struct 
 
 // Checks a material: `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT`, or
 // `HALL_STATUS_INVALID_MATERIAL` (a negative or non-finite coefficient or color, a negative or
-// NaN exponent, an index not positive and finite, an unknown enum value).
+// NaN exponent, an index not positive and finite, an unknown enum value). `*error` (when not
+// NULL) gets the detail. `hall_scene_new` runs the same check on every entry of its table.
 //
 // # Safety
-// `m` must be NULL or point to a readable `hall_material`.
-hall_status hall_material_validate(const struct hall_material *m);
+// `m` must be NULL or point to a readable `hall_material`; `error` NULL or writable.
+hall_status hall_material_validate(const struct hall_material *m, struct hall_error *error);
+
+// Checks a light: `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT`, or
+// `HALL_STATUS_INVALID_ARGUMENT` (a non-finite position, a zero or non-finite direction, a
+// negative or non-finite intensity, an unknown kind or falloff). `*error` (when not NULL) gets
+// the detail. `hall_scene_new` runs the same check on every light.
+//
+// # Safety
+// `l` must be NULL or point to a readable `hall_light`; `error` NULL or writable.
+hall_status hall_light_validate(const struct hall_light *l, struct hall_error *error);
 
 // Builds the shading geometry for viewer direction `v` at a surface with outward normal
 // `n_outward`, inside index `eta_inside` and outside index `eta_outside`: normalizes both
@@ -714,69 +1032,93 @@ hall_status hall_shade_local(const struct hall_material *m,
                              struct hall_rgb ambient,
                              struct hall_terms *out);
 
-// Returns the default settings: depth 12, ε = 1/1024, robust offsets (fixed distance 1e-4 if
-// selected), black at the bottom, the Hall shader, air outside, the six terms computed
-// (`color_only` 0).
+// Returns the default settings (`size` set): depth 12, ε = 1/1024, robust offsets (fixed
+// distance 1e-4 if selected), black at the bottom, the Hall shader, air outside, a ray budget
+// of 65,536 rays per primary ray.
 struct hall_settings hall_settings_default(void);
 
-// Traces the ray tree of one primary ray through the host's scene and writes the result.
+// Prepares a tracer from `*settings` (NULL: the defaults) and writes it to `*out`.
 //
-// Returns `HALL_STATUS_OK`; `HALL_STATUS_NULL_ARGUMENT` (a NULL argument, a NULL `intersect`
-// callback, a NULL table with a non-zero count); `HALL_STATUS_INVALID_ARGUMENT` (bad settings,
-// lights, ambient or background; a ray with a non-finite origin or a zero or non-finite
-// direction); `HALL_STATUS_INVALID_HIT` or `HALL_STATUS_INVALID_MATERIAL` (a callback returned an
-// unusable hit, transmittance or radiance, or a hit indexed an invalid material);
-// `HALL_STATUS_CALLBACK_FAILED`.
-// `*out` is written only on success.
-//
-// Thread-safe and re-entrant: hall keeps no state between calls and starts no threads; the
-// callbacks run on the calling thread.
+// Returns `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT` (NULL `out`) or
+// `HALL_STATUS_INVALID_ARGUMENT` (a settings field out of range or outside its enum, or a
+// `size` that is neither 0 nor `sizeof(hall_settings)`); `*error` (when not NULL) gets the
+// detail. `*out` is written only on success.
 //
 // # Safety
-// Every pointer, and every pointer inside `*scene`, must be NULL or valid for the stated counts
-// for the duration of the call; `out` must not overlap any input; the callbacks must follow
-// their documented contracts.
-hall_status hall_trace(const struct hall_settings *settings,
+// `settings` NULL or readable; `out` writable; `error` NULL or writable.
+hall_status hall_tracer_new(const struct hall_settings *settings,
+                            struct hall_tracer **out,
+                            struct hall_error *error);
+
+// Frees a tracer from `hall_tracer_new`. NULL is ignored.
+//
+// # Safety
+// `tracer` must be NULL or a tracer from `hall_tracer_new` not yet freed, and no call may be
+// using it.
+void hall_tracer_free(struct hall_tracer *tracer);
+
+// Traces the ray tree of one primary ray through the prepared scene and writes the result.
+//
+// Returns `HALL_STATUS_OK`; `HALL_STATUS_NULL_ARGUMENT`; `HALL_STATUS_INVALID_ARGUMENT` (a ray
+// with a non-finite origin or a zero or non-finite direction); `HALL_STATUS_INVALID_HIT` (a
+// callback returned an unusable hit, transmittance or radiance); `HALL_STATUS_CALLBACK_FAILED`.
+// `*error` (when not NULL) gets the detail, and the kind and depth of the ray whose answer
+// failed. `*out` is written only on success.
+//
+// Thread-safe and re-entrant: the tracer and the scene are read only; the callbacks run on the
+// calling thread.
+//
+// # Safety
+// `tracer` and `scene` live objects from `hall_tracer_new` and `hall_scene_new`; `ray` readable;
+// `out` writable and not overlapping any input; `error` NULL or writable; the callbacks must
+// follow their contracts.
+hall_status hall_trace(const struct hall_tracer *tracer,
                        const struct hall_scene *scene,
                        const struct hall_ray *ray,
-                       struct hall_trace_result *out);
+                       struct hall_trace_result *out,
+                       struct hall_error *error);
 
 // Traces `count` primary rays and writes `results[i]` for every ray.
 //
-// A ray that fails (an invalid ray, an unusable hit, an invalid material) does not sink the
-// others: every ray is traced, a failed ray's result is all zero (black) with its own
-// `status`, and the call returns the status of the first failed ray (`HALL_STATUS_OK` when none
-// failed). A callback that reports failure stops the batch: that ray and every later one get
-// `HALL_STATUS_CALLBACK_FAILED` and are not traced (so the call returns it unless an earlier ray
-// failed otherwise). When the call itself is invalid (a NULL or misaligned pointer, bad settings
-// or scene, a count that does not fit, for `rays` or for `results`) it returns that status and
-// writes nothing.
+// Returns `HALL_STATUS_OK` when every ray succeeded. `HALL_STATUS_RAYS_FAILED` when the call
+// was valid and every result was written but some rays failed: a failed ray's result is zero
+// (black) with its own `status`, `detail`, `ray_kind` and `depth`, and `*error` describes the
+// first failed ray (`error->status` its own status, `error->index` its index). A callback that reports failure stops the
+// batch: that ray and every later one get `HALL_STATUS_CALLBACK_FAILED`, untraced. Any other
+// status means the call itself was rejected (a NULL or misaligned pointer, a count that does
+// not fit for `rays` or for `results` or above `UINT32_MAX`) and nothing was written.
 //
 // Thread-safety and the callback contract are those of `hall_trace`; a host may split a frame
-// into batches on its own threads.
+// into batches on its own threads, all with the same tracer and scene. Each callback's
+// `ray->primary` is the index of its primary ray in this batch.
 //
 // # Safety
 // As `hall_trace`; `rays` and `results` must hold `count` elements (either may be NULL only
 // when `count` is 0) and must not overlap.
-hall_status hall_trace_batch(const struct hall_settings *settings,
+hall_status hall_trace_batch(const struct hall_tracer *tracer,
                              const struct hall_scene *scene,
                              const struct hall_ray *rays,
                              size_t count,
-                             struct hall_trace_result *results);
+                             struct hall_trace_result *results,
+                             struct hall_error *error);
 
-// Writes the filter a transmissive occluder applies to a shadow ray crossing its surface at
-// incidence cosine `cos_i` (kst·Fst; black for an opaque material), for hosts that implement
-// the occlusion callback themselves. `entering` is true when the ray enters the material.
+// Traces `count` primary rays for their colors alone: the same trees and the same colors, bit
+// for bit, as `hall_trace_batch`, without the six-term breakdowns, writing 12 bytes per ray
+// (`colors[i]`, black for a failed ray) and, when `statuses` is not NULL, each ray's status.
+// For a host that writes no render passes.
 //
-// Returns `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT`, `HALL_STATUS_INVALID_MATERIAL` or
-// `HALL_STATUS_INVALID_ARGUMENT` (NaN `cos_i`); `*out` is written only on success.
+// Returns as `hall_trace_batch` (`HALL_STATUS_RAYS_FAILED` with `*error` on the first failed
+// ray; other failures: nothing written).
 //
 // # Safety
-// `m` must be NULL or readable, `out` NULL or writable.
-hall_status hall_shadow_filter(const struct hall_material *m,
-                               float cos_i,
-                               bool entering,
-                               struct hall_rgb *out);
+// As `hall_trace_batch`; `colors` (and `statuses`, when not NULL) must hold `count` elements.
+hall_status hall_trace_colors(const struct hall_tracer *tracer,
+                              const struct hall_scene *scene,
+                              const struct hall_ray *rays,
+                              size_t count,
+                              struct hall_rgb *colors,
+                              hall_status *statuses,
+                              struct hall_error *error);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -9,8 +9,12 @@ use core::ops::{Add, AddAssign, Div, Mul, MulAssign, Sub};
 
 /// A linear RGB triple: an intensity, a reflectance or a transmittance, per color channel.
 ///
-/// Values are linear (not sRGB-encoded) and unbounded: intensities may exceed 1, coefficients
-/// and Fresnel factors lie in \[0, 1\]. Arithmetic is component-wise.
+/// Values are linear (not sRGB-encoded): intensities may exceed 1, Fresnel factors lie in
+/// \[0, 1\]. Arithmetic is component-wise and **saturating**: a sum, difference or product whose
+/// channel would overflow to ±∞ is ±`f32::MAX` instead ([`Rgb::MAX`]). So no arithmetic on
+/// finite colors gives an infinity, and none gives NaN (∞ × 0 cannot arise): the tracer's colors
+/// stay finite however bright the lights, however amplifying the coefficients and however deep
+/// the tree. NaN operands still give NaN.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
 pub struct Rgb {
@@ -27,6 +31,8 @@ impl Rgb {
     pub const BLACK: Self = Self::splat(0.0);
     /// White (all channels 1).
     pub const WHITE: Self = Self::splat(1.0);
+    /// The brightest color arithmetic saturates at (every channel `f32::MAX`).
+    pub const MAX: Self = Self::splat(f32::MAX);
 
     /// Returns the color with the given channels.
     #[inline]
@@ -85,11 +91,20 @@ impl Rgb {
         self.map(|c| c.max(lo).min(hi))
     }
 
-    /// Returns `1 − self` per channel: the complement of a reflectance.
+    /// Returns `1 − self` per channel: the complement of a reflectance (never negative for a
+    /// reflectance in \[0, 1\]).
     #[inline]
     #[must_use]
     pub fn complement(self) -> Self {
         Self::new(1.0 - self.r, 1.0 - self.g, 1.0 - self.b)
+    }
+
+    /// Returns the color with each channel in \[−`f32::MAX`, `f32::MAX`\] (infinities become
+    /// ±`f32::MAX`; NaN stays NaN). What every arithmetic operator applies to its result.
+    #[inline]
+    #[must_use]
+    pub fn saturated(self) -> Self {
+        Self::new(sat(self.r), sat(self.g), sat(self.b))
     }
 
     /// Returns the channels as an array `[r, g, b]`.
@@ -143,11 +158,17 @@ impl From<[f32; 3]> for Rgb {
     }
 }
 
+/// ±∞ to ±`f32::MAX`, everything else (NaN included) unchanged.
+#[inline(always)]
+fn sat(x: f32) -> f32 {
+    x.clamp(-f32::MAX, f32::MAX)
+}
+
 impl Add for Rgb {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
-        Self::new(self.r + o.r, self.g + o.g, self.b + o.b)
+        Self::new(sat(self.r + o.r), sat(self.g + o.g), sat(self.b + o.b))
     }
 }
 
@@ -162,7 +183,7 @@ impl Sub for Rgb {
     type Output = Self;
     #[inline]
     fn sub(self, o: Self) -> Self {
-        Self::new(self.r - o.r, self.g - o.g, self.b - o.b)
+        Self::new(sat(self.r - o.r), sat(self.g - o.g), sat(self.b - o.b))
     }
 }
 
@@ -170,7 +191,7 @@ impl Mul for Rgb {
     type Output = Self;
     #[inline]
     fn mul(self, o: Self) -> Self {
-        Self::new(self.r * o.r, self.g * o.g, self.b * o.b)
+        Self::new(sat(self.r * o.r), sat(self.g * o.g), sat(self.b * o.b))
     }
 }
 
@@ -185,7 +206,7 @@ impl Mul<f32> for Rgb {
     type Output = Self;
     #[inline]
     fn mul(self, s: f32) -> Self {
-        Self::new(self.r * s, self.g * s, self.b * s)
+        Self::new(sat(self.r * s), sat(self.g * s), sat(self.b * s))
     }
 }
 
@@ -208,7 +229,7 @@ impl Div<f32> for Rgb {
     type Output = Self;
     #[inline]
     fn div(self, s: f32) -> Self {
-        Self::new(self.r / s, self.g / s, self.b / s)
+        Self::new(sat(self.r / s), sat(self.g / s), sat(self.b / s))
     }
 }
 

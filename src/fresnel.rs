@@ -244,13 +244,14 @@ impl Fresnel {
     /// Returns the reflectance Fsr for light in medium `eta_i` meeting medium `eta_t` at
     /// incidence cosine `cos_i` (its absolute value is used).
     ///
-    /// Under total internal reflection the physical choices return exactly 1 in every channel;
-    /// the constant returns its color.
+    /// The physical choices return a value in \[0, 1\] (an F0 above 1, which validation rejects,
+    /// is clamped here), exactly 1 in every channel under total internal reflection; the
+    /// constant returns its color, a weight that may exceed 1.
     #[inline]
     #[must_use]
     pub fn reflectance(&self, cos_i: f32, eta_i: f32, eta_t: f32) -> Rgb {
-        match *self {
-            Fresnel::Constant(c) => c,
+        let f = match *self {
+            Fresnel::Constant(c) => return c,
             Fresnel::Schlick => Rgb::splat(fresnel_schlick_dielectric(cos_i, eta_i, eta_t)),
             Fresnel::SchlickF0(f0) => f0.map(|f| fresnel_schlick(cos_i, f)),
             Fresnel::Dielectric => Rgb::splat(fresnel_dielectric(cos_i, eta_i, eta_t)),
@@ -259,7 +260,10 @@ impl Fresnel {
                 fresnel_conductor(cos_i, eta_i, eta.g, k.g),
                 fresnel_conductor(cos_i, eta_i, eta.b, k.b),
             ),
-        }
+        };
+        // In [0, 1] by construction for valid input (F0 ≤ 1); the clamp (NaN-preserving) keeps a
+        // rounding or an out-of-range F0 from transmitting a negative amount.
+        f.map(|x| x.clamp(0.0, 1.0))
     }
 
     /// Returns the transmittance Fst for light in medium `eta_i` meeting medium `eta_t` at

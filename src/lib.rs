@@ -10,7 +10,7 @@
 //! ## Conventions
 //!
 //! - Every direction points **away** from the surface point: N (unit normal), L (to the light),
-//!   V (to the viewer, the negated incoming ray direction). This is the lecture's and pbrt's
+//!   V (to the viewer, the negated incoming ray direction). This is Hall's and pbrt's
 //!   convention; glam's `reflect`/`refract` use the opposite (GLSL) one.
 //! - The shading functions take N facing the viewer (`N·V ≥ 0`); [`ShadingGeometry::facing`]
 //!   flips it, and swaps the indices, for a ray that hits a surface from inside.
@@ -18,7 +18,74 @@
 //!   Finite input never produces NaN or infinity; where a result does not exist (total internal
 //!   reflection, an index-matched interface) a helper returns `None`.
 //!
+//! ## Example: a host's own geometry, with a texture
+//!
+//! A host implements [`Scene`] over its geometry: closest hits that name a material of its
+//! table (validated once, by [`Materials::new`]) and may carry a per-hit diffuse color
+//! ([`Hit::diffuse`]), here a checkerboard computed from the hit point.
+//!
+//! ```
+//! use hall::{Hit, Light, Lights, Material, Materials, Ray, Rgb, Scene, Settings, Tracer, Vec3};
+//!
+//! /// The floor y = 0, checkered, under a mirror sphere.
+//! struct MyScene {
+//!     materials: Materials,
+//!     lights: Lights,
+//! }
+//!
+//! impl Scene for MyScene {
+//!     fn intersect(&self, ray: &Ray) -> Option<Hit> {
+//!         let (c, r) = (Vec3::new(0.0, 1.0, 0.0), 1.0);
+//!         let oc = ray.origin - c;
+//!         let b = oc.dot(ray.direction);
+//!         let disc = b * b - (oc.length_squared() - r * r);
+//!         let sphere = (disc >= 0.0)
+//!             .then(|| -b - disc.sqrt())
+//!             .filter(|&t| t > 1e-4 && t <= ray.t_max);
+//!         let floor = (ray.direction.y != 0.0)
+//!             .then(|| -ray.origin.y / ray.direction.y)
+//!             .filter(|&t| t > 1e-4 && t <= ray.t_max);
+//!         match (sphere, floor) {
+//!             (Some(t), f) if f.is_none_or(|f| t < f) => {
+//!                 let p = ray.at(t);
+//!                 Some(Hit::new(t, p, p - c, 1)) // material 1; any non-zero normal length
+//!             }
+//!             (_, Some(t)) => {
+//!                 let p = ray.at(t);
+//!                 let odd = (p.x.floor() + p.z.floor()) as i64 % 2 != 0;
+//!                 let color = if odd { Rgb::new(0.8, 0.1, 0.1) } else { Rgb::splat(0.8) };
+//!                 Some(Hit {
+//!                     diffuse: Some(color), // replaces material 0's Fdr at this point
+//!                     ..Hit::new(t, Vec3::new(p.x, 0.0, p.z), Vec3::Y, 0)
+//!                 })
+//!             }
+//!             _ => None,
+//!         }
+//!     }
+//!     fn materials(&self) -> &Materials {
+//!         &self.materials
+//!     }
+//!     fn lights(&self) -> &Lights {
+//!         &self.lights
+//!     }
+//! }
+//!
+//! let scene = MyScene {
+//!     materials: Materials::new(vec![Material::matte(Rgb::WHITE), Material::mirror()])?,
+//!     lights: Lights::new(vec![Light::point(Vec3::new(2.0, 5.0, 3.0), Rgb::WHITE)])?,
+//! };
+//! let tracer = Tracer::new(Settings::default())?;
+//! let eye = Vec3::new(0.0, 1.5, 5.0);
+//! let floor = tracer.trace(&scene, eye, Vec3::new(0.3, -0.4, -1.0))?;
+//! let ball = tracer.trace(&scene, eye, Vec3::new(0.0, -0.1, -1.0))?;
+//! assert!(floor.color.max_channel() > 0.0 && floor.counters.reflection == 0);
+//! assert_eq!(ball.first.map(|h| h.material), Some(1)); // the mirror...
+//! assert!(ball.counters.reflection == 1); // ...reflects once, onto the floor
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! ## Example: one point lit by one light
+
 //!
 //! ```
 //! use hall::{Light, Material, Rgb, ShadingGeometry, shading};
@@ -47,6 +114,7 @@
 
 pub mod attenuation;
 pub mod color;
+pub mod error;
 #[cfg(feature = "capi")]
 pub mod ffi;
 pub mod fresnel;
@@ -57,12 +125,17 @@ pub mod optics;
 pub mod record;
 #[cfg(feature = "reference")]
 pub mod reference;
+pub mod scene;
+pub mod settings;
+pub mod shader;
 pub mod shading;
 pub mod shapes;
 pub mod trace;
+pub mod tracer;
 
 pub use attenuation::Attenuation;
 pub use color::Rgb;
+pub use error::{PrepareError, Problem, RayKind, TraceError};
 pub use fresnel::Fresnel;
 pub use glam::Vec3;
 pub use light::{Falloff, Light, LightSample};
@@ -70,11 +143,11 @@ pub use material::{Material, MaterialError, SpecularLobe, TransmissionLobe};
 pub use offset::Offset;
 pub use optics::{half_vector, ior, reflect, refract, transmission_half_vector};
 pub use record::RayTree;
+pub use scene::{Hit, Lights, Materials, Ray, Scene};
+pub use settings::{Bottom, ColorTrace, Counters, FirstHit, Medium, Settings, Trace};
+pub use shader::{HallShader, PhongShader, Shader};
 pub use shading::{PowerMethod, ShadingGeometry, Terms};
-pub use trace::{
-    Bottom, ColorTrace, Counters, HallShader, Hit, Medium, PhongShader, Ray, Scene, Settings,
-    Shader, Trace, TraceError, Tracer,
-};
+pub use tracer::Tracer;
 
 /// The README's examples, compiled and run as doc tests.
 #[cfg(doctest)]

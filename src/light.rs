@@ -4,6 +4,7 @@
 //! The ambient term's color Ia is a plain [`Rgb`] passed to the shading functions.
 
 use crate::color::Rgb;
+use crate::error::Problem;
 use glam::Vec3;
 
 /// How a point light's intensity falls off with distance r.
@@ -50,6 +51,31 @@ pub struct LightSample {
 }
 
 impl Light {
+    /// Checks that the light can be used: a position within
+    /// [`MAX_COORDINATE`](crate::offset::MAX_COORDINATE) (point lights), a non-zero finite
+    /// direction (directional lights), and a finite, non-negative intensity.
+    ///
+    /// # Errors
+    /// [`Problem::LightPosition`], [`Problem::LightDirection`] or [`Problem::LightIntensity`].
+    pub fn validate(&self) -> Result<(), Problem> {
+        match *self {
+            Light::Point { position, .. } if !crate::offset::in_range(position) => {
+                return Err(Problem::LightPosition);
+            }
+            Light::Directional { direction, .. }
+                if crate::optics::normalize(direction).is_none() =>
+            {
+                return Err(Problem::LightDirection);
+            }
+            _ => {}
+        }
+        let i = self.intensity();
+        if !(i.is_finite() && i.min_channel() >= 0.0) {
+            return Err(Problem::LightIntensity);
+        }
+        Ok(())
+    }
+
     /// Returns a point light without falloff (Hall's model).
     #[must_use]
     pub fn point(position: Vec3, intensity: Rgb) -> Self {
@@ -91,7 +117,14 @@ impl Light {
                 falloff,
             } => {
                 let d = position - p;
-                let r = d.length();
+                let l2 = d.length_squared();
+                let r = if l2 < f32::INFINITY {
+                    l2.sqrt()
+                } else {
+                    // |d|² overflows beyond about 1.8e19: scale before squaring.
+                    let m = d.abs().max_element();
+                    m * (d / m).length()
+                };
                 if !(r > 0.0 && r.is_finite()) {
                     return None;
                 }

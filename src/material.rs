@@ -91,6 +91,10 @@ pub enum MaterialError {
     /// The refractive index, or a conductor's index, is not positive and finite (or its k is
     /// negative).
     Index,
+    /// A Schlick F0 ([`Fresnel::SchlickF0`]) has a channel above 1. The physical Fresnel choices
+    /// stay in \[0, 1\] (so 1 − F never transmits a negative amount); a constant Fresnel is a
+    /// weight, like ksr, and may exceed 1.
+    Reflectance,
 }
 
 impl core::fmt::Display for MaterialError {
@@ -100,6 +104,7 @@ impl core::fmt::Display for MaterialError {
             MaterialError::Color => "a color channel is negative or not finite",
             MaterialError::Exponent => "an exponent is negative or NaN",
             MaterialError::Index => "a refractive index is not positive and finite",
+            MaterialError::Reflectance => "a Schlick F0 channel is above 1",
         })
     }
 }
@@ -314,6 +319,9 @@ impl Material {
             match f {
                 Fresnel::Constant(c) | Fresnel::SchlickF0(c) if !good_color(c) => {
                     return Err(MaterialError::Color);
+                }
+                Fresnel::SchlickF0(c) if c.max_channel() > 1.0 => {
+                    return Err(MaterialError::Reflectance);
                 }
                 Fresnel::Conductor { eta, k } => {
                     let eta_ok = eta.is_finite() && eta.min_channel() > 0.0;

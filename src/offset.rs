@@ -14,6 +14,21 @@
 
 use glam::Vec3;
 
+/// The largest coordinate magnitude hall accepts in a ray origin, a hit point or a light's
+/// position (1e30 scene units). Below it every offset, sum and distance the tracer forms is
+/// finite; a host whose coordinates reach it gets [`Problem::RayOrigin`](crate::Problem::RayOrigin),
+/// [`Problem::HitPoint`](crate::Problem::HitPoint) or
+/// [`Problem::LightPosition`](crate::Problem::LightPosition) instead of rays with infinite origins.
+pub const MAX_COORDINATE: f32 = 1e30;
+
+/// Returns `true` when `v` is finite with every coordinate within ±[`MAX_COORDINATE`].
+#[inline]
+#[must_use]
+pub fn in_range(v: Vec3) -> bool {
+    // `max_element` may skip a NaN component: `is_finite` catches it.
+    v.is_finite() && v.abs().max_element() <= MAX_COORDINATE
+}
+
 /// Below this coordinate magnitude the ulp offset is replaced by an absolute one (1/32).
 const ORIGIN: f32 = 1.0 / 32.0;
 /// The absolute offset used near the origin, per unit of normal (1/65536).
@@ -69,8 +84,9 @@ pub fn offset_ray_origin(p: Vec3, n: Vec3) -> Vec3 {
         if !p.is_finite() {
             return p;
         }
-        // A numeric conversion truncating toward zero, not a bit cast.
-        let of = (INT_SCALE * n) as i32;
+        // A numeric conversion truncating toward zero, not a bit cast; `n` is unit, and the
+        // clamp keeps a non-unit one from overflowing the negation below.
+        let of = (INT_SCALE * n.clamp(-1.0, 1.0)) as i32;
         let bits = p.to_bits() as i32;
         let moved = f32::from_bits(bits.wrapping_add(if p < 0.0 { -of } else { of }) as u32);
         if p.abs() < ORIGIN {

@@ -6,8 +6,8 @@
 //! self-contained SVG drawing that needs no Graphviz.
 
 use crate::color::Rgb;
+use crate::error::RayKind;
 use crate::shading::Terms;
-use crate::trace::RayKind;
 use glam::Vec3;
 use std::fmt::Write as _;
 
@@ -22,6 +22,8 @@ pub enum Outcome {
     CutByEpsilon,
     /// The branch was not traced: the depth limit.
     CutByDepth,
+    /// The branch was not traced: the primary ray's tree had used its ray budget.
+    CutByBudget,
 }
 
 /// One node of a recorded tree.
@@ -134,6 +136,7 @@ fn kind_name(k: RayKind) -> &'static str {
         RayKind::Primary => "primary",
         RayKind::Reflection => "reflected",
         RayKind::Transmission => "transmitted",
+        RayKind::Shadow => "shadow",
     }
 }
 
@@ -142,6 +145,7 @@ fn outcome_name(o: Outcome) -> &'static str {
         Outcome::Hit => "hit",
         Outcome::Miss => "miss",
         Outcome::CutByEpsilon => "cut by ε",
+        Outcome::CutByBudget => "cut by the ray budget",
         Outcome::CutByDepth => "cut by depth",
     }
 }

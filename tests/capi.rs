@@ -133,3 +133,29 @@ fn c_bad_input_program_gets_the_documented_statuses() {
     let out = run(&exe, &[]);
     print!("{out}");
 }
+
+/// The README's `example.c`, extracted from README.md, compiles with every warning as an error
+/// and runs: the C example a newcomer copies is the one that works.
+#[test]
+fn readme_c_example_compiles_and_runs() {
+    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
+    let start = readme
+        .find("```c\n#include <math.h>")
+        .expect("README.md has the C example")
+        + "```c\n".len();
+    let len = readme[start..]
+        .find("```")
+        .expect("the C example's block ends");
+    let src = work_dir().join("readme_example.c");
+    std::fs::write(&src, &readme[start..start + len]).unwrap();
+    let exe = compile(
+        &[src.to_str().unwrap()],
+        "readme_example",
+        false,
+        Link::Static,
+    );
+    let out = run(&exe, &[]);
+    print!("{out}");
+    assert!(out.contains("T = (") && out.contains("color ("), "{out}");
+    assert!(out.contains("1 shadow ray(s)"), "{out}");
+}

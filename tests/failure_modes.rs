@@ -8,8 +8,9 @@ use hall::shading::{self, ShadingGeometry, specular_power_with};
 use hall::shapes::{self, ListScene, Plane, Shape, Sky, Surface};
 use hall::trace::MAX_DEPTH_CAP;
 use hall::{
-    Fresnel, Hit, Light, LightSample, Material, Offset, PowerMethod, Ray, Rgb, Scene, Settings,
-    TraceError, Tracer, Vec3, half_vector, refract, transmission_half_vector,
+    Fresnel, Hit, Light, LightSample, Lights, Material, Materials, Offset, PowerMethod, Problem,
+    Ray, RayKind, Rgb, Scene, Settings, TraceError, Tracer, Vec3, half_vector, refract,
+    transmission_half_vector,
 };
 
 /// Naive Snell transmission: T = (η c − sqrt(1 − η²(1 − c²))) N − η V, no TIR test.
@@ -213,10 +214,13 @@ fn acne_fraction(scale: f32, offset: Offset) -> f64 {
     let (w, h) = (64, 48);
     let render = |s: f32, o: Offset| {
         let (mut scene, cam) = shapes::default_scene(s);
-        scene.map_materials(|m| {
-            m.tt = Attenuation::None;
-            m.tr = Attenuation::None;
-        });
+        scene
+            .map_materials(|m| Material {
+                tt: Attenuation::None,
+                tr: Attenuation::None,
+                ..*m
+            })
+            .unwrap();
         let t = Tracer::new(Settings {
             offset: o,
             ..Settings::default()
@@ -262,12 +266,13 @@ fn two_facing_mirrors() {
         Shape::Plane(Plane::infinite(
             Vec3::new(0.0, 0.0, z),
             n,
-            Surface::Uniform(perfect),
+            Surface::Uniform(0),
         ))
     };
     let scene = ListScene {
         shapes: vec![plane(-1.0, Vec3::Z), plane(1.0, -Vec3::Z)],
-        lights: vec![Light::point(Vec3::new(0.0, 0.5, 0.0), Rgb::WHITE)],
+        materials: Materials::new(vec![perfect]).unwrap(),
+        lights: Lights::new(vec![Light::point(Vec3::new(0.0, 0.5, 0.0), Rgb::WHITE)]).unwrap(),
         ambient: Rgb::splat(0.1),
         sky: Sky::uniform(Rgb::splat(0.5)),
     };
@@ -286,20 +291,19 @@ fn two_facing_mirrors() {
 }
 
 /// A scene whose one surface reports a NaN normal.
-struct NanScene;
+struct NanScene {
+    materials: Materials,
+    lights: Lights,
+}
 impl Scene for NanScene {
     fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        Some(Hit {
-            t: 1.0,
-            point: ray.at(1.0),
-            geometric_normal: Vec3::NAN,
-            shading_normal: Vec3::NAN,
-            material: Material::default(),
-            error: 0.0,
-        })
+        Some(Hit::new(1.0, ray.at(1.0), Vec3::NAN, 0))
     }
-    fn lights(&self) -> &[Light] {
-        &[]
+    fn materials(&self) -> &Materials {
+        &self.materials
+    }
+    fn lights(&self) -> &Lights {
+        &self.lights
     }
 }
 
@@ -312,15 +316,23 @@ fn nan_input() {
     let t = Tracer::new(Settings::default()).unwrap();
     assert_eq!(
         t.trace(&scene, Vec3::ZERO, Vec3::new(f32::NAN, 0.0, 1.0)),
-        Err(TraceError::InvalidRay)
+        Err(TraceError::InvalidRay(Problem::RayDirection))
     );
     assert_eq!(
         t.trace(&scene, Vec3::splat(f32::NAN), Vec3::Z),
-        Err(TraceError::InvalidRay)
+        Err(TraceError::InvalidRay(Problem::RayOrigin))
     );
+    let nan_scene = NanScene {
+        materials: Materials::new(vec![Material::default()]).unwrap(),
+        lights: Lights::default(),
+    };
     assert_eq!(
-        t.trace(&NanScene, Vec3::ZERO, Vec3::Z),
-        Err(TraceError::InvalidHit)
+        t.trace(&nan_scene, Vec3::ZERO, Vec3::Z),
+        Err(TraceError::InvalidHit {
+            problem: Problem::GeometricNormal,
+            kind: RayKind::Primary,
+            depth: 0
+        })
     );
     assert_eq!(
         Tracer::new(Settings {
@@ -328,7 +340,7 @@ fn nan_input() {
             ..Settings::default()
         })
         .err(),
-        Some(TraceError::InvalidSettings)
+        Some(TraceError::InvalidSettings(Problem::Epsilon))
     );
     // A pure helper given NaN may return NaN (documented); it never panics.
     assert!(fresnel_dielectric(f32::NAN, 1.0, 1.5).is_nan());

@@ -1,10 +1,33 @@
 //! The C entry points, called from Rust with arbitrary float bit patterns, arbitrary enum
 //! integers and NULL or valid pointers: no panic escapes (one would abort this process), outputs
-//! are untouched on error, and what comes back on success is what the header promises.
+//! are untouched on error, and what comes back is what the Rust twin of each entry point gives:
+//! the same values bit for bit on success, the same `hall_detail` (a [`Problem`] code), ray kind
+//! and depth on failure.
+//!
+//! The twins here are written from the header's contract, not from `src/ffi`: the C structs are
+//! read into Rust values by this file's own converters (`rust_material`, `rust_light`,
+//! `rust_settings`, `rust_hit`), and the C scene callbacks have a Rust [`Scene`] twin that
+//! answers every ray as they do.
+//!
+//! `cargo test --features capi,reference --test ffi`; under Miri the property tests run a handful
+//! of cases and the rendered image is a few pixels.
 
+use core::cell::Cell;
 use core::ffi::{CStr, c_void};
+use core::mem::offset_of;
+use core::ptr::{self, NonNull};
 use hall::ffi::*;
+use hall::scene::occlusion_by_closest_hit;
+use hall::shapes::{self, ListScene};
+use hall::{
+    Attenuation, Bottom, Falloff, Fresnel, HallShader, Hit, Light, Lights, Material, Materials,
+    Medium, Offset, PhongShader, Problem, Ray, RayKind, Rgb, Scene, Settings, SpecularLobe, Trace,
+    TraceError, Tracer, TransmissionLobe, Vec3,
+};
 use proptest::prelude::*;
+
+// ---------------------------------------------------------------------------------------------
+// Strategies
 
 /// Floats that matter at a boundary: arbitrary bit patterns (NaN payloads, denormals,
 /// infinities, huge values) mixed with ordinary ones and the special values.
@@ -29,6 +52,14 @@ fn any_rgb() -> impl Strategy<Value = hall_rgb> {
     (any_f32(), any_f32(), any_f32()).prop_map(|(r, g, b)| hall_rgb { r, g, b })
 }
 
+/// A color that is usually valid (finite, non-negative) and sometimes anything.
+fn mostly_good_rgb() -> impl Strategy<Value = hall_rgb> {
+    prop_oneof![
+        4 => (0.0f32..2.0, 0.0f32..2.0, 0.0f32..2.0).prop_map(|(r, g, b)| hall_rgb { r, g, b }),
+        1 => any_rgb(),
+    ]
+}
+
 fn small_enum() -> impl Strategy<Value = u32> {
     prop_oneof![4 => 0u32..6, 1 => any::<u32>()]
 }
@@ -38,7 +69,7 @@ fn any_material() -> impl Strategy<Value = hall_material> {
     (
         0u32..8,
         any_rgb(),
-        proptest::collection::vec((0usize..12, any_f32(), small_enum()), 0..3),
+        proptest::collection::vec((0usize..14, any_f32(), small_enum()), 0..3),
     )
         .prop_map(|(preset, color, edits)| {
             let mut m = hall_material::default();
@@ -65,7 +96,9 @@ fn any_material() -> impl Strategy<Value = hall_material> {
                     8 => m.ior = x,
                     9 => m.tt.kind = e,
                     10 => m.specular_lobe = e,
-                    _ => m.transmission_lobe = e,
+                    11 => m.transmission_lobe = e,
+                    12 => m.tt.value = color,
+                    _ => m.fsr.eta = color,
                 }
             }
             m
@@ -101,50 +134,570 @@ const SENTINEL_VEC: hall_vec3 = hall_vec3 {
     z: 789.0,
 };
 
+/// The bytes of a value of a type with no padding (every C struct compared this way has its
+/// spare room named `reserved`; the size pins below hold the layouts to that).
+fn bytes<T: Copy>(t: &T) -> &[u8] {
+    // SAFETY: `t` is a live, initialized `T` of a padding-free type, viewed as its bytes.
+    unsafe { core::slice::from_raw_parts((t as *const T).cast::<u8>(), size_of::<T>()) }
+}
+
+fn bits3(v: Vec3) -> [u32; 3] {
+    v.to_array().map(f32::to_bits)
+}
+
+fn rgb_bits(c: hall_rgb) -> [u32; 3] {
+    [c.r.to_bits(), c.g.to_bits(), c.b.to_bits()]
+}
+
+/// A `hall_error` that no call writes: a call that reports must overwrite all of it.
+const JUNK_ERROR: hall_error = hall_error {
+    status: hall_status::Panic,
+    detail: 9999,
+    ray_kind: 77,
+    depth: 77,
+    index: 12345,
+};
+
+/// What a successful call writes to its `hall_error`.
+const NO_ERROR: hall_error = hall_error {
+    status: hall_status::Ok,
+    detail: 0,
+    ray_kind: 0,
+    depth: 0,
+    index: u64::MAX,
+};
+
+fn error(status: hall_status, detail: Option<Problem>) -> hall_error {
+    hall_error {
+        status,
+        detail: detail.map_or(0, Problem::code),
+        ..NO_ERROR
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The Rust twins of the C structs: this file's own readers of the header's contract.
+
+fn rust_fresnel(f: &hall_fresnel) -> Option<Fresnel> {
+    Some(match f.kind {
+        0 => Fresnel::Constant(f.color.into()),
+        1 => Fresnel::Schlick,
+        2 => Fresnel::SchlickF0(f.color.into()),
+        3 => Fresnel::Dielectric,
+        4 => Fresnel::Conductor {
+            eta: f.eta.into(),
+            k: f.k.into(),
+        },
+        _ => return None,
+    })
+}
+
+fn rust_attenuation(a: &hall_attenuation) -> Option<Attenuation> {
+    Some(match a.kind {
+        0 => Attenuation::None,
+        1 => Attenuation::Exponential(a.value.into()),
+        2 => Attenuation::Glassner(a.value.into()),
+        _ => return None,
+    })
+}
+
+/// A C material as Rust reads it: [`Problem::MaterialValue`] for a value outside its enum, else
+/// what [`Material::validate`] says.
+fn rust_material(m: &hall_material) -> Result<Material, Problem> {
+    let value = Problem::MaterialValue;
+    let mat = Material {
+        ksr: m.ksr,
+        kst: m.kst,
+        kdr: m.kdr,
+        fsr: rust_fresnel(&m.fsr).ok_or(value)?,
+        fst: rust_fresnel(&m.fst).ok_or(value)?,
+        fdr: m.fdr.into(),
+        n: m.n,
+        n_t: m.n_t,
+        ior: m.ior,
+        tr: rust_attenuation(&m.tr).ok_or(value)?,
+        tt: rust_attenuation(&m.tt).ok_or(value)?,
+        specular_lobe: match m.specular_lobe {
+            0 => SpecularLobe::HalfVector,
+            1 => SpecularLobe::Phong,
+            _ => return Err(value),
+        },
+        transmission_lobe: match m.transmission_lobe {
+            0 => TransmissionLobe::HalfVector,
+            1 => TransmissionLobe::Phong,
+            _ => return Err(value),
+        },
+    };
+    mat.validate().map_err(Problem::from)?;
+    Ok(mat)
+}
+
+/// A C light as Rust reads it: [`Problem::LightValue`] for an unknown kind (or a point light's
+/// unknown falloff; a directional light has none), else what [`Light::validate`] says.
+fn rust_light(l: &hall_light) -> Result<Light, Problem> {
+    let light = match l.kind {
+        0 => Light::Point {
+            position: l.vector.into(),
+            intensity: l.intensity.into(),
+            falloff: match l.falloff {
+                0 => Falloff::None,
+                1 => Falloff::InverseSquare,
+                _ => return Err(Problem::LightValue),
+            },
+        },
+        // A directional light has no falloff, but the field must hold a known value.
+        1 if l.falloff <= 1 => Light::directional(l.vector.into(), l.intensity.into()),
+        _ => return Err(Problem::LightValue),
+    };
+    light.validate()?;
+    Ok(light)
+}
+
+/// C settings as Rust reads them (`size` 0: the defaults), with the shader (0 Hall, 1 Phong).
+fn rust_settings(s: &hall_settings) -> Result<(Settings, u32), Problem> {
+    match s.size {
+        0 => return Ok((Settings::default(), 0)),
+        n if n as usize == size_of::<hall_settings>() => {}
+        _ => return Err(Problem::StructSize),
+    }
+    let value = Problem::SettingsValue;
+    let offset = match s.offset {
+        0 => Offset::Robust,
+        1 => Offset::Fixed(s.fixed_offset),
+        _ => return Err(value),
+    };
+    let bottom = match s.bottom {
+        0 => Bottom::Black,
+        1 => Bottom::Background,
+        2 => Bottom::Ambient,
+        _ => return Err(value),
+    };
+    if s.shader > 1 {
+        return Err(value);
+    }
+    let settings = Settings {
+        max_depth: s.max_depth,
+        epsilon: s.epsilon,
+        offset,
+        bottom,
+        outside: Medium {
+            ior: s.outside_ior,
+            attenuation: rust_attenuation(&s.outside_attenuation).ok_or(value)?,
+        },
+        ray_budget: s.ray_budget,
+    };
+    settings.validate().map_err(|e| e.problem())?;
+    Ok((settings, s.shader))
+}
+
+/// Rust settings as C writes them.
+fn c_settings(s: &Settings, shader: u32) -> hall_settings {
+    let (offset, fixed_offset) = match s.offset {
+        Offset::Robust => (0, 0.0),
+        Offset::Fixed(d) => (1, d),
+    };
+    let attenuation = |kind: u32, value: Rgb| hall_attenuation {
+        kind,
+        value: value.into(),
+    };
+    hall_settings {
+        size: size_of::<hall_settings>() as u32,
+        max_depth: s.max_depth,
+        epsilon: s.epsilon,
+        offset,
+        fixed_offset,
+        bottom: match s.bottom {
+            Bottom::Black => 0,
+            Bottom::Background => 1,
+            Bottom::Ambient => 2,
+        },
+        shader,
+        outside_ior: s.outside.ior,
+        outside_attenuation: match s.outside.attenuation {
+            Attenuation::None => hall_attenuation::default(),
+            Attenuation::Exponential(c) => attenuation(1, c),
+            Attenuation::Glassner(c) => attenuation(2, c),
+        },
+        ray_budget: s.ray_budget,
+    }
+}
+
+/// A C hit as Rust reads it: [`Problem::HitFlags`] for an unknown flag bit (which a Rust hit
+/// cannot express), the override only with `HALL_HIT_FLAG_DIFFUSE`.
+fn rust_hit(h: &hall_hit) -> Result<Hit, Problem> {
+    let diffuse_flag = hall_hit_flag::Diffuse as u32;
+    if h.flags & !diffuse_flag != 0 {
+        return Err(Problem::HitFlags);
+    }
+    Ok(Hit {
+        t: h.t,
+        point: h.point.into(),
+        geometric_normal: h.geometric_normal.into(),
+        shading_normal: h.shading_normal.into(),
+        error: h.error,
+        material: h.material,
+        diffuse: (h.flags & diffuse_flag != 0).then(|| h.diffuse.into()),
+    })
+}
+
+/// A Rust hit as a C host reports it.
+fn c_hit(h: &Hit) -> hall_hit {
+    hall_hit {
+        t: h.t,
+        point: h.point.into(),
+        geometric_normal: h.geometric_normal.into(),
+        shading_normal: h.shading_normal.into(),
+        material: h.material,
+        error: h.error,
+        flags: if h.diffuse.is_some() {
+            hall_hit_flag::Diffuse as u32
+        } else {
+            0
+        },
+        diffuse: h.diffuse.map_or(hall_rgb::default(), Into::into),
+        reserved: [0; 4],
+    }
+}
+
+fn ray_kind(k: u32) -> Option<RayKind> {
+    Some(match k {
+        0 => RayKind::Primary,
+        1 => RayKind::Reflection,
+        2 => RayKind::Transmission,
+        3 => RayKind::Shadow,
+        _ => return None,
+    })
+}
+
+/// A C ray (as hall passes it to a callback) as Rust reads it.
+fn rust_ray(r: &hall_ray) -> Option<Ray> {
+    Some(Ray {
+        origin: r.origin.into(),
+        direction: r.direction.into(),
+        t_max: r.t_max,
+        kind: ray_kind(r.kind)?,
+        depth: r.depth,
+    })
+}
+
+/// What `hall_trace` writes for a Rust trace.
+fn c_result(t: &Trace) -> hall_trace_result {
+    let (first_distance, first_normal, first_material) = match t.first {
+        Some(f) => (f.t, f.normal.into(), f.material),
+        None => (0.0, hall_vec3::default(), u32::MAX),
+    };
+    hall_trace_result {
+        color: t.color.into(),
+        terms: (&t.terms).into(),
+        first_hit: (&t.first_hit).into(),
+        background: t.background.into(),
+        counters: (&t.counters).into(),
+        first_distance,
+        first_normal,
+        first_material,
+        status: hall_status::Ok,
+        detail: 0,
+        ray_kind: 0,
+        depth: 0,
+        reserved: [0; 3],
+    }
+}
+
+/// What a batch writes for a failed ray.
+fn c_failure(e: &hall_error) -> hall_trace_result {
+    hall_trace_result {
+        first_material: u32::MAX,
+        status: e.status,
+        detail: e.detail,
+        ray_kind: e.ray_kind,
+        depth: e.depth,
+        ..hall_trace_result::default()
+    }
+}
+
+/// The `hall_error` of a Rust trace error.
+fn c_error(e: &TraceError) -> hall_error {
+    match *e {
+        TraceError::InvalidHit {
+            problem,
+            kind,
+            depth,
+        } => hall_error {
+            status: hall_status::InvalidHit,
+            detail: problem.code(),
+            ray_kind: kind as u32,
+            depth,
+            index: u64::MAX,
+        },
+        TraceError::InvalidSettings(p)
+        | TraceError::InvalidRay(p)
+        | TraceError::InvalidScene(p) => error(hall_status::InvalidArgument, Some(p)),
+    }
+}
+
+/// The Rust twin of a `hall_tracer`: the tracer of the shader the C settings chose.
+enum RustTracer {
+    Hall(Tracer<HallShader>),
+    Phong(Tracer<PhongShader>),
+}
+
+impl RustTracer {
+    fn new(s: Settings, shader: u32) -> Self {
+        match shader {
+            0 => Self::Hall(Tracer::new(s).expect("valid settings")),
+            _ => Self::Phong(Tracer::phong(s).expect("valid settings")),
+        }
+    }
+    fn trace<S: Scene + ?Sized>(&self, s: &S, o: Vec3, d: Vec3) -> Result<Trace, TraceError> {
+        match self {
+            Self::Hall(t) => t.trace(s, o, d),
+            Self::Phong(t) => t.trace(s, o, d),
+        }
+    }
+    fn trace_color<S: Scene + ?Sized>(&self, s: &S, o: Vec3, d: Vec3) -> Result<Rgb, TraceError> {
+        match self {
+            Self::Hall(t) => t.trace_color(s, o, d).map(|c| c.color),
+            Self::Phong(t) => t.trace_color(s, o, d).map(|c| c.color),
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Owned C objects (freed on drop, so Miri's leak check sees every one freed).
+
+struct CTracer(*mut hall_tracer);
+
+impl Drop for CTracer {
+    fn drop(&mut self) {
+        // SAFETY: a tracer from hall_tracer_new, freed once.
+        unsafe { hall_tracer_free(self.0) };
+    }
+}
+
+struct CScene(*mut hall_scene);
+
+impl Drop for CScene {
+    fn drop(&mut self) {
+        // SAFETY: a scene from hall_scene_new, freed once.
+        unsafe { hall_scene_free(self.0) };
+    }
+}
+
+/// `hall_tracer_new`: its status, its error, and the tracer on success. On failure the
+/// out-pointer must be untouched.
+fn new_tracer(settings: Option<&hall_settings>) -> (hall_status, hall_error, Option<CTracer>) {
+    let sentinel = NonNull::<hall_tracer>::dangling().as_ptr();
+    let mut out = sentinel;
+    let mut err = JUNK_ERROR;
+    let p = settings.map_or(ptr::null(), |s| s as *const hall_settings);
+    // SAFETY: every pointer is NULL or valid for the call.
+    let st = unsafe { hall_tracer_new(p, &mut out, &mut err) };
+    if st == hall_status::Ok {
+        assert_ne!(out, sentinel);
+        (st, err, Some(CTracer(out)))
+    } else {
+        assert_eq!(out, sentinel, "a failed hall_tracer_new wrote its output");
+        (st, err, None)
+    }
+}
+
+/// `hall_scene_new`, as [`new_tracer`].
+fn new_scene(desc: &hall_scene_desc) -> (hall_status, hall_error, Option<CScene>) {
+    let sentinel = NonNull::<hall_scene>::dangling().as_ptr();
+    let mut out = sentinel;
+    let mut err = JUNK_ERROR;
+    // SAFETY: `desc` and its tables are valid for the call; the callbacks and user data outlive
+    // the scene (each caller keeps them alive until the CScene drops).
+    let st = unsafe { hall_scene_new(desc, &mut out, &mut err) };
+    if st == hall_status::Ok {
+        assert_ne!(out, sentinel);
+        (st, err, Some(CScene(out)))
+    } else {
+        assert_eq!(out, sentinel, "a failed hall_scene_new wrote its output");
+        (st, err, None)
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn desc(
+    user_data: *mut c_void,
+    intersect: hall_intersect_fn,
+    occlusion: hall_occlusion_fn,
+    background_fn: hall_background_fn,
+    materials: &[hall_material],
+    lights: &[hall_light],
+    ambient: hall_rgb,
+    background: hall_rgb,
+) -> hall_scene_desc {
+    hall_scene_desc {
+        size: size_of::<hall_scene_desc>() as u32,
+        reserved: 0,
+        user_data,
+        intersect,
+        occlusion,
+        background_fn,
+        materials: materials.as_ptr(),
+        material_count: materials.len(),
+        lights: lights.as_ptr(),
+        light_count: lights.len(),
+        ambient,
+        background,
+    }
+}
+
+/// `hall_trace`: status, error, result.
+fn trace(
+    t: &CTracer,
+    s: &CScene,
+    ray: &hall_ray,
+    sentinel: hall_trace_result,
+) -> (hall_status, hall_error, hall_trace_result) {
+    let mut out = sentinel;
+    let mut err = JUNK_ERROR;
+    // SAFETY: live tracer and scene; `ray`, `out` and `err` are valid for the call.
+    let st = unsafe { hall_trace(t.0, s.0, ray, &mut out, &mut err) };
+    (st, err, out)
+}
+
+/// `hall_trace_batch`: status, error, results.
+fn trace_batch(
+    t: &CTracer,
+    s: &CScene,
+    rays: &[hall_ray],
+    sentinel: hall_trace_result,
+) -> (hall_status, hall_error, Vec<hall_trace_result>) {
+    let mut out = vec![sentinel; rays.len()];
+    let mut err = JUNK_ERROR;
+    // SAFETY: live tracer and scene; `rays` and `out` hold `rays.len()` elements.
+    let st = unsafe {
+        hall_trace_batch(
+            t.0,
+            s.0,
+            rays.as_ptr(),
+            rays.len(),
+            out.as_mut_ptr(),
+            &mut err,
+        )
+    };
+    (st, err, out)
+}
+
+/// `hall_trace_colors` with statuses: status, error, colors, statuses.
+fn trace_colors(
+    t: &CTracer,
+    s: &CScene,
+    rays: &[hall_ray],
+) -> (hall_status, hall_error, Vec<hall_rgb>, Vec<hall_status>) {
+    let junk = hall_rgb {
+        r: 7.0,
+        g: 7.0,
+        b: 7.0,
+    };
+    let mut colors = vec![junk; rays.len()];
+    let mut statuses = vec![hall_status::Panic; rays.len()];
+    let mut err = JUNK_ERROR;
+    // SAFETY: live tracer and scene; every array holds `rays.len()` elements.
+    let st = unsafe {
+        hall_trace_colors(
+            t.0,
+            s.0,
+            rays.as_ptr(),
+            rays.len(),
+            colors.as_mut_ptr(),
+            statuses.as_mut_ptr(),
+            &mut err,
+        )
+    };
+    (st, err, colors, statuses)
+}
+
+fn primary(origin: Vec3, direction: Vec3) -> hall_ray {
+    hall_ray {
+        origin: origin.into(),
+        direction: direction.into(),
+        t_max: f32::INFINITY,
+        ..hall_ray::default()
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pure helpers and local shading beside their Rust twins.
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 6 } else { 3000 }))]
 
     #[test]
     fn vector_helpers_never_panic_and_keep_their_promises(v in any_vec3(), l in any_vec3(), n in any_vec3(), eta_i in any_f32(), eta_t in any_f32(), null in any::<bool>()) {
+        use hall::optics::{self, normalize};
+        let (rv, rl, rn) = (Vec3::from(v), Vec3::from(l), Vec3::from(n));
         let h = hall_half_vector(v, l);
         prop_assert!(finite3(h));
         prop_assert!(len(h) == 0.0 || (len(h) - 1.0).abs() < 1e-5);
+        let twin = match (normalize(rv), normalize(rl)) {
+            (Some(a), Some(b)) => optics::half_vector(a, b),
+            _ => Vec3::ZERO,
+        };
+        prop_assert_eq!(bits3(h.into()), bits3(twin));
         let r = hall_reflect(v, n);
         if modest(v) && modest(n) {
             prop_assert!(finite3(r));
         }
+        let twin = normalize(rn).map_or(Vec3::ZERO, |n| optics::reflect(rv, n));
+        if rv.abs().max_element() <= 1e30 || !rv.is_finite() || twin == Vec3::ZERO {
+            prop_assert_eq!(bits3(r.into()), bits3(twin));
+        } else {
+            // Beyond 1e30 hall reflects v scaled by a power of two (the direct formula would
+            // overflow near FLT_MAX): finite, of |v|'s length, along the f64 reflection.
+            let (v64, n64) = (rv.as_dvec3(), normalize(rn).unwrap().as_dvec3());
+            let want = 2.0 * n64.dot(v64) * n64 - v64;
+            let got = Vec3::from(r).as_dvec3();
+            prop_assert!(finite3(r));
+            prop_assert!((got - want).length() <= 1e-6 * v64.length(), "{:?} vs {:?}", got, want);
+        }
         let mut t = SENTINEL_VEC;
-        let out: *mut hall_vec3 = if null { core::ptr::null_mut() } else { &mut t };
+        let out: *mut hall_vec3 = if null { ptr::null_mut() } else { &mut t };
         // SAFETY: `out` is NULL or points to a writable hall_vec3.
         let ok = unsafe { hall_refract(v, n, eta_i, eta_t, out) };
+        let twin = normalize(rv).zip(normalize(rn)).and_then(|(v, n)| optics::refract(v, n, eta_i, eta_t));
         if ok {
             prop_assert!(!null);
             prop_assert!(finite3(t) && (len(t) - 1.0).abs() < 1e-4, "{t:?}");
+            prop_assert_eq!(Some(bits3(t.into())), twin.map(bits3));
         } else {
             prop_assert_eq!(t, SENTINEL_VEC);
+            prop_assert!(null || twin.is_none());
         }
         let mut hp = SENTINEL_VEC;
-        let out: *mut hall_vec3 = if null { core::ptr::null_mut() } else { &mut hp };
+        let out: *mut hall_vec3 = if null { ptr::null_mut() } else { &mut hp };
         // SAFETY: as above.
         let ok = unsafe { hall_transmission_half_vector(v, l, eta_i, eta_t, out) };
+        let twin = normalize(rv).zip(normalize(rl)).and_then(|(v, l)| optics::transmission_half_vector(v, l, eta_i, eta_t));
         if ok {
             prop_assert!(finite3(hp) && (len(hp) - 1.0).abs() < 1e-4, "{hp:?}");
+            prop_assert_eq!(Some(bits3(hp.into())), twin.map(bits3));
         } else {
             prop_assert_eq!(hp, SENTINEL_VEC);
+            prop_assert!(null || twin.is_none());
         }
     }
 
     #[test]
     fn fresnel_helpers_stay_in_unit_interval_for_finite_input(c in any_f32(), a in any_f32(), b in any_f32(), k in any_f32()) {
-        for f in [
-            hall_fresnel_dielectric(c, a, b),
-            hall_fresnel_schlick_dielectric(c, a, b),
-            hall_fresnel_conductor(c, a, b, k),
-        ] {
+        use hall::fresnel;
+        let pairs = [
+            (hall_fresnel_dielectric(c, a, b), fresnel::fresnel_dielectric(c, a, b)),
+            (hall_fresnel_schlick_dielectric(c, a, b), fresnel::fresnel_schlick_dielectric(c, a, b)),
+            (hall_fresnel_conductor(c, a, b, k), fresnel::fresnel_conductor(c, a, b, k)),
+            (hall_fresnel_schlick(c, a), fresnel::fresnel_schlick(c, a)),
+        ];
+        for (f, twin) in pairs {
+            prop_assert_eq!(f.to_bits(), twin.to_bits());
+        }
+        for (f, _) in &pairs[..3] {
             if c.is_nan() {
                 continue; // NaN in, NaN out (documented for pure helpers)
             }
-            prop_assert!((0.0..=1.0).contains(&f), "{f} for cos {c}, {a}, {b}, {k}");
+            prop_assert!((0.0..=1.0).contains(f), "{f} for cos {c}, {a}, {b}, {k}");
         }
         if c.is_finite() && (0.0..=1.0).contains(&a) {
             let f = hall_fresnel_schlick(c, a);
@@ -153,37 +706,78 @@ proptest! {
     }
 
     #[test]
-    fn status_str_is_never_null(code in any::<u32>()) {
-        let p = hall_status_str(code);
-        prop_assert!(!p.is_null());
-        // SAFETY: hall returns a static NUL-terminated string.
-        let s = unsafe { CStr::from_ptr(p) }.to_str().unwrap();
-        prop_assert!(!s.is_empty());
+    fn status_and_detail_str_are_never_null(code in any::<u32>()) {
+        for p in [hall_status_str(code), hall_detail_str(code)] {
+            prop_assert!(!p.is_null());
+            // SAFETY: hall returns a static NUL-terminated string.
+            let s = unsafe { CStr::from_ptr(p) }.to_str().unwrap();
+            prop_assert!(!s.is_empty());
+        }
+        // SAFETY: as above.
+        let d = unsafe { CStr::from_ptr(hall_detail_str(code)) }.to_str().unwrap();
+        match Problem::from_code(code) {
+            Some(p) => prop_assert_eq!(d, p.description()),
+            None if code == 0 => prop_assert_eq!(d, "no detail"),
+            None => prop_assert_eq!(d, "unknown detail"),
+        }
     }
 
     #[test]
-    fn presets_and_validation(preset in any::<u32>(), color in any_rgb(), m in any_material(), null in any::<bool>()) {
+    fn presets_and_validation(preset in any::<u32>(), color in any_rgb(), m in any_material(), l in any_light(), null in any::<bool>()) {
         let mut out = hall_material { ksr: 77.0, ..hall_material::default() };
         let before = out;
-        let p: *mut hall_material = if null { core::ptr::null_mut() } else { &mut out };
+        let p: *mut hall_material = if null { ptr::null_mut() } else { &mut out };
         // SAFETY: `p` is NULL or writable.
         let st = unsafe { hall_material_preset(preset, color, p) };
         if st == hall_status::Ok {
-            // SAFETY: a valid material.
-            prop_assert_eq!(unsafe { hall_material_validate(&out) }, hall_status::Ok);
+            // SAFETY: a valid material; `error` may be NULL.
+            prop_assert_eq!(unsafe { hall_material_validate(&out, ptr::null_mut()) }, hall_status::Ok);
+            prop_assert!(rust_material(&out).is_ok());
         } else {
             prop_assert_eq!(out, before);
             prop_assert!(matches!(st, hall_status::NullArgument | hall_status::InvalidArgument));
         }
-        // SAFETY: a readable material / NULL.
-        let st = unsafe { hall_material_validate(&m) };
-        prop_assert!(matches!(st, hall_status::Ok | hall_status::InvalidMaterial));
+        // The C check gives the Rust twin's answer, with its problem as the detail.
+        let mut err = JUNK_ERROR;
+        // SAFETY: a readable material, a writable error.
+        let st = unsafe { hall_material_validate(&m, &mut err) };
+        match rust_material(&m) {
+            Ok(rm) => {
+                prop_assert_eq!(st, hall_status::Ok);
+                prop_assert_eq!(err, NO_ERROR);
+                // The C conversion gives the same material.
+                prop_assert_eq!(Material::try_from(&m), Ok(rm));
+            }
+            Err(p) => {
+                prop_assert_eq!(st, hall_status::InvalidMaterial);
+                prop_assert_eq!(err, error(hall_status::InvalidMaterial, Some(p)));
+            }
+        }
+        let mut err = JUNK_ERROR;
+        // SAFETY: a readable light, a writable error.
+        let st = unsafe { hall_light_validate(&l, &mut err) };
+        match rust_light(&l) {
+            Ok(rl) => {
+                prop_assert_eq!(st, hall_status::Ok);
+                prop_assert_eq!(err, NO_ERROR);
+                prop_assert_eq!(Light::try_from(&l), Ok(rl));
+            }
+            Err(p) => {
+                prop_assert_eq!(st, hall_status::InvalidArgument);
+                prop_assert_eq!(err, error(hall_status::InvalidArgument, Some(p)));
+            }
+        }
         // SAFETY: NULL is allowed.
-        prop_assert_eq!(unsafe { hall_material_validate(core::ptr::null()) }, hall_status::NullArgument);
+        unsafe {
+            let mut err = JUNK_ERROR;
+            prop_assert_eq!(hall_material_validate(ptr::null(), &mut err), hall_status::NullArgument);
+            prop_assert_eq!(err, error(hall_status::NullArgument, None));
+            prop_assert_eq!(hall_light_validate(ptr::null(), ptr::null_mut()), hall_status::NullArgument);
+        }
     }
 
     #[test]
-    fn local_shading_never_panics_and_writes_only_on_success(
+    fn local_shading_matches_rust_and_writes_only_on_success(
         m in any_material(),
         v in any_vec3(), n in any_vec3(), eta_o in any_f32(), eta_in in any_f32(),
         p in any_vec3(),
@@ -191,43 +785,134 @@ proptest! {
         vis in proptest::collection::vec(any_rgb(), 5),
         use_vis in any::<bool>(), ambient in any_rgb(), null_lights in any::<bool>(),
     ) {
+        use hall::optics::normalize;
         let mut g = hall_shading_geometry::default();
         // SAFETY: `g` is writable.
         let st = unsafe { hall_shading_geometry_facing(v, n, eta_o, eta_in, &mut g) };
-        if st != hall_status::Ok {
-            prop_assert_eq!(g, hall_shading_geometry::default());
-            prop_assert_eq!(st, hall_status::InvalidArgument);
-            g = hall_shading_geometry { n: hall_vec3 { x: 0.0, y: 0.0, z: 1.0 }, v, eta_v: eta_o, eta_t: eta_in };
+        let index_ok = |e: f32| e > 0.0 && e.is_finite();
+        match (normalize(v.into()), normalize(n.into())) {
+            (Some(rv), Some(rn)) if index_ok(eta_o) && index_ok(eta_in) => {
+                prop_assert_eq!(st, hall_status::Ok);
+                let twin = hall::ShadingGeometry::facing(rv, rn, eta_o, eta_in);
+                prop_assert_eq!(bits3(g.n.into()), bits3(twin.n));
+                prop_assert_eq!(bits3(g.v.into()), bits3(twin.v));
+                prop_assert_eq!((g.eta_v.to_bits(), g.eta_t.to_bits()), (twin.eta_v.to_bits(), twin.eta_t.to_bits()));
+            }
+            _ => {
+                prop_assert_eq!(g, hall_shading_geometry::default());
+                prop_assert_eq!(st, hall_status::InvalidArgument);
+                g = hall_shading_geometry { n: hall_vec3 { x: 0.0, y: 0.0, z: 1.0 }, v, eta_v: eta_o, eta_t: eta_in };
+            }
         }
         let sentinel = hall_terms { ambient: hall_rgb { r: 9.0, g: 9.0, b: 9.0 }, ..hall_terms::default() };
         let mut out = sentinel;
-        let lp = if null_lights { core::ptr::null() } else { lights.as_ptr() };
-        let vp = if use_vis { vis.as_ptr() } else { core::ptr::null() };
+        let lp = if null_lights { ptr::null() } else { lights.as_ptr() };
+        let vp = if use_vis { vis.as_ptr() } else { ptr::null() };
         // SAFETY: every pointer is NULL or valid for `lights.len()` elements.
         let st = unsafe { hall_shade_local(&m, &g, p, lp, lights.len(), vp, ambient, &mut out) };
-        if st == hall_status::Ok {
-            let t = out.total;
-            prop_assert!(!t.r.is_nan() && !t.g.is_nan() && !t.b.is_nan(), "{out:?}");
-            prop_assert!(t.r >= 0.0 && t.g >= 0.0 && t.b >= 0.0);
-        } else {
-            prop_assert_eq!(out, sentinel);
+        // The Rust twin, its checks in the header's order.
+        let twin = (|| -> Result<hall_terms, hall_status> {
+            let arg = hall_status::InvalidArgument;
+            if null_lights && !lights.is_empty() {
+                return Err(hall_status::NullArgument);
+            }
+            let rm = rust_material(&m).map_err(|_| hall_status::InvalidMaterial)?;
+            let (gn, gv) = (normalize(g.n.into()).ok_or(arg)?, normalize(g.v.into()).ok_or(arg)?);
+            if gn.dot(gv) < 0.0 || !index_ok(g.eta_v) || !index_ok(g.eta_t) {
+                return Err(arg);
+            }
+            let geo = hall::ShadingGeometry { n: gn, v: gv, eta_v: g.eta_v, eta_t: g.eta_t };
+            let (rp, ia) = (Vec3::from(p), Rgb::from(ambient));
+            if !rp.is_finite() || !ia.is_finite() || ia.min_channel() < 0.0 {
+                return Err(arg);
+            }
+            let (mut samples, mut visible) = (Vec::new(), Vec::new());
+            for (j, l) in lights.iter().enumerate() {
+                let light = rust_light(l).map_err(|_| arg)?;
+                let vj = if use_vis { Rgb::from(vis[j]) } else { Rgb::WHITE };
+                if !vj.is_finite() || vj.min_channel() < 0.0 {
+                    return Err(arg);
+                }
+                if let Some(s) = light.sample(rp) {
+                    samples.push(s);
+                    visible.push(vj);
+                }
+            }
+            Ok((&hall::shading::shade_local(&rm, &geo, &samples, &visible, ia)).into())
+        })();
+        match twin {
+            Ok(t) => {
+                prop_assert_eq!(st, hall_status::Ok);
+                prop_assert!(bytes(&out) == bytes(&t), "c {out:?}\nrust {t:?}");
+                let t = out.total;
+                prop_assert!(!t.r.is_nan() && !t.g.is_nan() && !t.b.is_nan(), "{out:?}");
+                prop_assert!(t.r >= 0.0 && t.g >= 0.0 && t.b >= 0.0);
+            }
+            Err(s) => {
+                prop_assert_eq!(st, s);
+                prop_assert_eq!(out, sentinel);
+            }
         }
         // Counts that do not fit.
         let mut out2 = sentinel;
         // SAFETY: the count is rejected before any read.
-        let st = unsafe { hall_shade_local(&m, &g, p, lights.as_ptr(), usize::MAX, core::ptr::null(), ambient, &mut out2) };
+        let st = unsafe { hall_shade_local(&m, &g, p, lights.as_ptr(), usize::MAX, ptr::null(), ambient, &mut out2) };
         prop_assert!(matches!(st, hall_status::InvalidArgument | hall_status::InvalidMaterial));
         prop_assert_eq!(out2, sentinel);
     }
+
+    #[test]
+    fn shadow_filter_matches_rust(m in any_material(), cos in any_f32(), entering in prop_oneof![0u32..2, any::<u32>()], null in any::<bool>()) {
+        let sentinel = hall_rgb { r: 3.0, g: 3.0, b: 3.0 };
+        let mut out = sentinel;
+        let p: *mut hall_rgb = if null { ptr::null_mut() } else { &mut out };
+        // SAFETY: `m` is readable; `p` NULL or writable.
+        let st = unsafe { hall_shadow_filter(&m, cos, entering, p) };
+        let twin = if null {
+            Err(hall_status::NullArgument)
+        } else {
+            match rust_material(&m) {
+                Err(_) => Err(hall_status::InvalidMaterial),
+                Ok(_) if cos.is_nan() || entering > 1 => Err(hall_status::InvalidArgument),
+                Ok(rm) => Ok(hall::scene::shadow_filter(&rm, cos, entering == 1)),
+            }
+        };
+        match twin {
+            Ok(c) => {
+                prop_assert_eq!(st, hall_status::Ok);
+                prop_assert_eq!(rgb_bits(out), rgb_bits(c.into()));
+            }
+            Err(s) => {
+                prop_assert_eq!(st, s);
+                prop_assert_eq!(out, sentinel);
+            }
+        }
+    }
 }
 
-/// What the Rust-implemented host callbacks return: a unit sphere at the origin whose hits can
-/// be replaced by arbitrary fields.
+// ---------------------------------------------------------------------------------------------
+// Tracing through arbitrary callbacks, beside the Rust tracer on the Rust twin of the host.
+
+/// What the Rust-implemented host callbacks return: one hit, whatever its fields, for every ray
+/// that starts far away (z > 5) and is shallow in the tree (depth ≤ 4, so a tree of reflecting
+/// and transmitting hits stays small); a miss for every other ray.
 #[derive(Clone, Copy, Debug)]
 struct FakeHost {
     hit: Option<hall_hit>,
     rc: i32,
     occlusion: Option<(i32, hall_rgb)>,
+    background: Option<hall_rgb>,
+}
+
+impl FakeHost {
+    /// The intersect callback's return value and hit for a ray from `origin_z` at `depth`.
+    fn answer(&self, origin_z: f32, depth: u32) -> (i32, Option<hall_hit>) {
+        match self.hit {
+            Some(h) if origin_z > 5.0 && depth <= 4 => (self.rc, Some(h)),
+            Some(_) => (0, None),
+            None => (self.rc, None),
+        }
+    }
 }
 
 unsafe extern "C" fn fake_intersect(
@@ -237,16 +922,12 @@ unsafe extern "C" fn fake_intersect(
 ) -> i32 {
     // SAFETY: `user` is the FakeHost the test passed; `ray` and `hit` are valid during the call.
     let (host, ray) = unsafe { (&*(user as *const FakeHost), &*ray) };
-    if let Some(h) = host.hit {
-        // Only the primary ray (from far away) hits, so the tree stays small.
-        if ray.origin.z > 5.0 {
-            // SAFETY: valid during the call.
-            unsafe { hit.write(h) };
-            return host.rc;
-        }
-        return 0;
+    let (rc, h) = host.answer(ray.origin.z, ray.depth);
+    if let Some(h) = h {
+        // SAFETY: valid during the call.
+        unsafe { hit.write(h) };
     }
-    host.rc
+    rc
 }
 
 unsafe extern "C" fn fake_occlusion(
@@ -262,39 +943,203 @@ unsafe extern "C" fn fake_occlusion(
     rc
 }
 
+unsafe extern "C" fn fake_background(user: *mut c_void, _d: hall_vec3, out: *mut hall_rgb) {
+    // SAFETY: as above.
+    let host = unsafe { &*(user as *const FakeHost) };
+    // SAFETY: valid during the call.
+    unsafe { out.write(host.background.unwrap()) };
+}
+
+/// The Rust twin of a C scene over a [`FakeHost`]: the same answers to the same rays, and the
+/// C layer's rule for what the tracer cannot see (a callback's return value, an unknown flag
+/// bit): the first such failure wins, and every later callback answers a miss, black or the
+/// background, so the trace ends quickly.
+struct Twin<'a> {
+    host: &'a FakeHost,
+    materials: Materials,
+    lights: Lights,
+    ambient: Rgb,
+    background: Rgb,
+    latched: Cell<Option<hall_error>>,
+}
+
+impl Twin<'_> {
+    fn latch(&self, status: hall_status, detail: Option<Problem>, ray: &Ray) {
+        if self.latched.get().is_none() {
+            self.latched.set(Some(hall_error {
+                status,
+                detail: detail.map_or(0, Problem::code),
+                ray_kind: ray.kind as u32,
+                depth: ray.depth,
+                index: u64::MAX,
+            }));
+        }
+    }
+
+    /// What the C side reports for one primary ray traced by `f`.
+    fn run<T>(&self, f: impl FnOnce() -> Result<T, TraceError>) -> Result<T, hall_error> {
+        self.latched.set(None);
+        let r = f();
+        match self.latched.get() {
+            Some(e) => Err(e),
+            None => r.map_err(|e| c_error(&e)),
+        }
+    }
+}
+
+impl Scene for Twin<'_> {
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        if self.latched.get().is_some() {
+            return None;
+        }
+        let (rc, h) = self.host.answer(ray.origin.z, ray.depth);
+        match rc {
+            0 => None,
+            1 => match rust_hit(&h.unwrap_or_default()) {
+                Ok(h) => Some(h),
+                Err(p) => {
+                    self.latch(hall_status::InvalidHit, Some(p), ray);
+                    None
+                }
+            },
+            x if x < 0 => {
+                self.latch(hall_status::CallbackFailed, None, ray);
+                None
+            }
+            _ => {
+                self.latch(hall_status::InvalidHit, Some(Problem::CallbackResult), ray);
+                None
+            }
+        }
+    }
+
+    fn occlusion(&self, ray: &Ray, offset: Offset) -> Result<Rgb, Problem> {
+        if self.latched.get().is_some() {
+            return Ok(Rgb::BLACK);
+        }
+        match self.host.occlusion {
+            None => occlusion_by_closest_hit(self, ray, offset),
+            Some((0, c)) => Ok(c.into()),
+            Some((x, _)) if x < 0 => {
+                self.latch(hall_status::CallbackFailed, None, ray);
+                Ok(Rgb::BLACK)
+            }
+            Some(_) => Err(Problem::CallbackResult),
+        }
+    }
+
+    fn materials(&self) -> &Materials {
+        &self.materials
+    }
+
+    fn lights(&self) -> &Lights {
+        &self.lights
+    }
+
+    fn ambient(&self) -> Rgb {
+        self.ambient
+    }
+
+    fn background(&self, _direction: Vec3) -> Rgb {
+        match self.host.background {
+            Some(_) if self.latched.get().is_some() => Rgb::BLACK,
+            Some(c) => c.into(),
+            None => self.background,
+        }
+    }
+}
+
+/// A hit: arbitrary fields, or plausible ones (each field usually valid, the point sometimes
+/// far away so that secondary and shadow rays hit again).
 fn any_hit() -> impl Strategy<Value = hall_hit> {
+    let plausible_f32 = |lo: f32, hi: f32| prop_oneof![6 => lo..hi, 1 => any_f32()];
+    let plausible_vec3 = move |lo: f32, hi: f32| {
+        (
+            plausible_f32(lo, hi),
+            plausible_f32(lo, hi),
+            plausible_f32(lo, hi),
+        )
+            .prop_map(|(x, y, z)| hall_vec3 { x, y, z })
+    };
+    let fields = prop_oneof![
+        1 => (any_f32(), any_vec3(), any_vec3(), any_vec3()),
+        3 => (plausible_f32(1e-3, 20.0), plausible_vec3(-8.0, 8.0), plausible_vec3(-1.0, 1.0), plausible_vec3(-1.0, 1.0)),
+    ];
     (
-        any_f32(),
-        any_vec3(),
-        any_vec3(),
-        any_vec3(),
-        prop_oneof![0u32..3, any::<u32>()],
-        any_f32(),
+        fields,
+        prop_oneof![3 => Just(0u32), 3 => 0u32..3, 1 => any::<u32>()],
+        prop_oneof![2 => Just(0.0f32), 2 => 0.0f32..1e-3, 1 => any_f32()],
+        prop_oneof![4 => Just(0u32), 4 => Just(1u32), 1 => any::<u32>()],
+        prop_oneof![3 => mostly_good_rgb(), 1 => any_rgb()],
     )
-        .prop_map(|(t, point, ng, ns, material, error)| hall_hit {
-            t,
-            point,
-            geometric_normal: ng,
-            shading_normal: ns,
-            material,
-            error,
-        })
+        .prop_map(
+            |((t, point, ng, ns), material, error, flags, diffuse)| hall_hit {
+                t,
+                point,
+                geometric_normal: ng,
+                shading_normal: ns,
+                material,
+                error,
+                flags,
+                diffuse,
+                reserved: [0; 4],
+            },
+        )
+}
+
+/// A material: a preset, or one with arbitrary edits.
+fn some_material() -> impl Strategy<Value = hall_material> {
+    prop_oneof![
+        2 => (0u32..8, mostly_good_rgb()).prop_map(|(preset, c)| {
+            let mut m = hall_material::default();
+            // SAFETY: `m` is writable.
+            let st = unsafe { hall_material_preset(preset, c, &mut m) };
+            if st != hall_status::Ok {
+                // SAFETY: as above; a valid color.
+                unsafe { hall_material_preset(preset, hall_rgb::default(), &mut m) };
+            }
+            m
+        }),
+        1 => any_material(),
+    ]
+}
+
+/// A light: arbitrary, or usually valid.
+fn some_light() -> impl Strategy<Value = hall_light> {
+    prop_oneof![
+        1 => any_light(),
+        2 => (0u32..2, (-8.0f32..8.0, -8.0f32..8.0, -8.0f32..8.0), mostly_good_rgb(), 0u32..2).prop_map(
+            |(kind, (x, y, z), intensity, falloff)| hall_light { kind, vector: hall_vec3 { x, y, z }, intensity, falloff },
+        ),
+    ]
+}
+
+/// A primary ray's origin or direction: usually finite and modest, sometimes anything.
+fn some_vec3() -> impl Strategy<Value = hall_vec3> {
+    prop_oneof![
+        4 => (-4.0f32..4.0, -4.0f32..4.0, -4.0f32..4.0).prop_map(|(x, y, z)| hall_vec3 { x, y, z }),
+        1 => any_vec3(),
+    ]
 }
 
 fn any_settings() -> impl Strategy<Value = hall_settings> {
     (
-        0u32..40,
-        any_f32(),
-        small_enum(),
-        any_f32(),
-        small_enum(),
-        small_enum(),
-        any_f32(),
-        small_enum(),
+        (0u32..40, any_f32(), small_enum(), any_f32()),
+        (small_enum(), small_enum(), any_f32()),
+        prop_oneof![
+            6 => Just(hall_attenuation::default()),
+            1 => (small_enum(), any_rgb()).prop_map(|(kind, value)| hall_attenuation { kind: kind % 4, value }),
+        ],
+        prop_oneof![
+            8 => Just(size_of::<hall_settings>() as u32),
+            1 => Just(0u32),
+            1 => any::<u32>(),
+        ],
     )
         .prop_map(
-            |(max_depth, epsilon, offset, fixed, bottom, shader, ior, terms)| {
+            |((max_depth, epsilon, offset, fixed), (bottom, shader, ior), attenuation, size)| {
                 let mut s = hall_settings_default();
+                s.size = size;
                 s.max_depth = max_depth;
                 if epsilon.is_nan() || epsilon > 0.5 {
                     s.epsilon = epsilon;
@@ -306,151 +1151,2031 @@ fn any_settings() -> impl Strategy<Value = hall_settings> {
                 if ior < 0.0 || ior.is_nan() {
                     s.outside_ior = ior;
                 }
-                s.color_only = terms % 3;
+                s.outside_attenuation = attenuation;
                 s
             },
         )
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 6 } else { 2000 }))]
-
-    #[test]
-    fn traces_never_panic_and_report_every_failure(
-        hit in any_hit(), rc in prop_oneof![Just(1), Just(0), Just(-1), Just(7)],
-        occ in proptest::option::of((prop_oneof![Just(0), Just(-3), Just(2)], any_rgb())),
-        settings in any_settings(),
-        origin in any_vec3(), dir in any_vec3(),
-        mats in proptest::collection::vec(any_material(), 0..3),
-        lights in proptest::collection::vec(any_light(), 0..3),
-    ) {
-        let host = FakeHost { hit: Some(hit), rc, occlusion: occ };
-        let scene = hall_scene {
-            user_data: &host as *const FakeHost as *mut c_void,
-            intersect: Some(fake_intersect),
-            occlusion: if occ.is_some() { Some(fake_occlusion) } else { None },
-            background_fn: None,
-            materials: mats.as_ptr(),
-            material_count: mats.len(),
-            lights: lights.as_ptr(),
-            light_count: lights.len(),
-            ambient: hall_rgb { r: 0.1, g: 0.1, b: 0.1 },
-            background: hall_rgb { r: 0.2, g: 0.3, b: 0.4 },
+/// What the C side reports for the primary rays `rays` of one batch, from the Rust twin: each
+/// ray's own result, until a callback reports failure (that ray and every later one then fail
+/// with it, untraced); and the batch's status and error.
+fn twin_batch(
+    rt: &RustTracer,
+    twin: &Twin<'_>,
+    rays: &[hall_ray],
+) -> (hall_status, hall_error, Vec<hall_trace_result>) {
+    let mut stopped: Option<hall_error> = None;
+    let mut first: Option<hall_error> = None;
+    let mut out = Vec::new();
+    for (i, r) in rays.iter().enumerate() {
+        let res = match stopped {
+            Some(e) => Err(e),
+            None => twin.run(|| rt.trace(twin, r.origin.into(), r.direction.into())),
         };
-        let primary = hall_ray { origin: hall_vec3 { x: origin.x, y: origin.y, z: 10.0 }, direction: dir, t_max: f32::INFINITY };
-        // The padding (`reserved`) starts as garbage: a written result has it 0.
-        let sentinel = hall_trace_result { color: hall_rgb { r: 5.0, g: 5.0, b: 5.0 }, reserved: 0xABAB_ABAB, ..hall_trace_result::default() };
-        let mut out = sentinel;
-        // SAFETY: every pointer is valid for the call.
-        let st = unsafe { hall_trace(&settings, &scene, &primary, &mut out) };
-        if st == hall_status::Ok {
-            let c = out.color;
-            prop_assert!(!c.r.is_nan() && !c.g.is_nan() && !c.b.is_nan(), "{out:?}");
-            prop_assert!(out.counters.primary == 1);
-            prop_assert_eq!(out.reserved, 0);
-        } else {
-            prop_assert_eq!(out, sentinel);
-            prop_assert!(st != hall_status::Panic);
-        }
-        // The same ray in a batch of three between two good rays: every ray gets a result.
-        let good = hall_ray { origin: hall_vec3 { x: 0.0, y: 0.0, z: 10.0 }, direction: hall_vec3 { x: 0.0, y: 0.0, z: -1.0 }, t_max: f32::INFINITY };
-        let rays = [good, primary, good];
-        let mut results = [sentinel; 3];
-        // SAFETY: `rays` and `results` hold 3 elements.
-        let bst = unsafe { hall_trace_batch(&settings, &scene, rays.as_ptr(), 3, results.as_mut_ptr()) };
-        if results[0] != sentinel {
-            // The call was valid: every ray has a result, and the call reports the first failure.
-            let first = results.iter().map(|r| r.status).find(|s| *s != hall_status::Ok).unwrap_or(hall_status::Ok);
-            prop_assert_eq!(bst, first);
-            if results[0].status == hall_status::CallbackFailed {
-                // A callback failure stops the batch: every later ray reports it.
-                prop_assert!(results.iter().all(|r| r.status == hall_status::CallbackFailed));
-            } else {
-                prop_assert_eq!(results[1].status, st, "a ray's status in a batch is its status alone");
-            }
-            for r in &results {
-                prop_assert_eq!(r.reserved, 0, "every byte of every result is written");
-                if r.status != hall_status::Ok {
-                    prop_assert_eq!(r.color, hall_rgb::default());
+        match res {
+            Ok(t) => out.push(c_result(&t)),
+            Err(e) => {
+                out.push(c_failure(&e));
+                if first.is_none() {
+                    // The first failed ray, with its own status.
+                    first = Some(hall_error {
+                        index: i as u64,
+                        ..e
+                    });
+                }
+                if e.status == hall_status::CallbackFailed {
+                    stopped = Some(e);
                 }
             }
+        }
+    }
+    match first {
+        None => (hall_status::Ok, NO_ERROR, out),
+        Some(e) => (hall_status::RaysFailed, e, out),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 6 } else { 5000 }))]
+
+    #[test]
+    fn traces_never_panic_and_match_the_rust_tracer(
+        hit in any_hit(), rc in prop_oneof![8 => Just(1), 1 => Just(0), 1 => Just(-1), 1 => Just(7)],
+        occ in proptest::option::of((prop_oneof![Just(0), Just(-3), Just(2)], any_rgb())),
+        background_fn in proptest::option::of(mostly_good_rgb()),
+        settings in any_settings(),
+        origin in some_vec3(), dir in some_vec3(),
+        mats in proptest::collection::vec(some_material(), 0..4),
+        lights in proptest::collection::vec(some_light(), 0..3),
+        ambient in mostly_good_rgb(), background in mostly_good_rgb(),
+    ) {
+        // The tracer: C and Rust accept the same settings, and reject the rest with the same
+        // problem. A rejected tracer is replaced by the defaults.
+        let (st, err, tracer) = new_tracer(Some(&settings));
+        let (rs, shader) = match rust_settings(&settings) {
+            Ok(s) => {
+                prop_assert_eq!(st, hall_status::Ok);
+                prop_assert_eq!(err, NO_ERROR);
+                s
+            }
+            Err(p) => {
+                prop_assert_eq!(st, hall_status::InvalidArgument);
+                prop_assert_eq!(err, error(hall_status::InvalidArgument, Some(p)));
+                (Settings::default(), 0)
+            }
+        };
+        let tracer = match tracer {
+            Some(t) => t,
+            None => new_tracer(None).2.expect("the default settings are valid"),
+        };
+        let rt = RustTracer::new(rs, shader);
+
+        // The scene: hall_scene_new rejects it for its first bad entry, in the header's order,
+        // with that entry's own check; the valid entries alone then make a scene.
+        let host = FakeHost { hit: Some(hit), rc, occlusion: occ, background: background_fn };
+        let user = &host as *const FakeHost as *mut c_void;
+        let occlusion: hall_occlusion_fn = if occ.is_some() { Some(fake_occlusion) } else { None };
+        let bg: hall_background_fn = if background_fn.is_some() { Some(fake_background) } else { None };
+        let d = desc(user, Some(fake_intersect), occlusion, bg, &mats, &lights, ambient, background);
+        let (st, err, scene) = new_scene(&d);
+        let good_color = |c: hall_rgb| { let c = Rgb::from(c); c.is_finite() && c.min_channel() >= 0.0 };
+        let expected = if !good_color(ambient) {
+            Some(error(hall_status::InvalidArgument, Some(Problem::Ambient)))
+        } else if !good_color(background) {
+            Some(error(hall_status::InvalidArgument, Some(Problem::Background)))
+        } else if let Some((i, p)) = mats.iter().enumerate().find_map(|(i, m)| rust_material(m).err().map(|p| (i, p))) {
+            Some(hall_error { index: i as u64, ..error(hall_status::InvalidMaterial, Some(p)) })
+        } else if let Some((i, p)) = lights.iter().enumerate().find_map(|(i, l)| rust_light(l).err().map(|p| (i, p))) {
+            Some(hall_error { index: i as u64, ..error(hall_status::InvalidArgument, Some(p)) })
         } else {
-            prop_assert!(results.iter().all(|r| *r == sentinel));
-            prop_assert!(bst != hall_status::Ok);
+            None
+        };
+        prop_assert_eq!(err, expected.unwrap_or(NO_ERROR));
+        prop_assert_eq!(st, err.status);
+        let rmats: Vec<Material> = mats.iter().filter_map(|m| rust_material(m).ok()).collect();
+        let rlights: Vec<Light> = lights.iter().filter_map(|l| rust_light(l).ok()).collect();
+        let (ambient, background) = (
+            if good_color(ambient) { ambient } else { hall_rgb::default() },
+            if good_color(background) { background } else { hall_rgb::default() },
+        );
+        let scene = match scene {
+            Some(s) => s,
+            None => {
+                let cm: Vec<hall_material> = mats.iter().copied().filter(|m| rust_material(m).is_ok()).collect();
+                let cl: Vec<hall_light> = lights.iter().copied().filter(|l| rust_light(l).is_ok()).collect();
+                let d = desc(user, Some(fake_intersect), occlusion, bg, &cm, &cl, ambient, background);
+                let (st, err, s) = new_scene(&d);
+                prop_assert_eq!((st, err), (hall_status::Ok, NO_ERROR));
+                s.unwrap()
+            }
+        };
+        // SAFETY: a live scene.
+        let scene_bytes = unsafe { hall_scene_bytes(scene.0) };
+        prop_assert!(scene_bytes >= rmats.len() * size_of::<Material>() + rlights.len() * size_of::<Light>());
+        let twin = Twin {
+            host: &host,
+            materials: Materials::new(rmats).unwrap(),
+            lights: Lights::new(rlights).unwrap(),
+            ambient: ambient.into(),
+            background: background.into(),
+            latched: Cell::new(None),
+        };
+
+        // One ray: the C result is the Rust trace's, every byte, or its error.
+        let ray = hall_ray { origin: hall_vec3 { x: origin.x, y: origin.y, z: 10.0 }, direction: dir, t_max: f32::INFINITY, ..hall_ray::default() };
+        // The padding (`reserved`) starts as garbage: a written result has it 0.
+        let sentinel = hall_trace_result { color: hall_rgb { r: 5.0, g: 5.0, b: 5.0 }, reserved: [0xABAB_ABAB; 3], ..hall_trace_result::default() };
+        let (st, err, out) = trace(&tracer, &scene, &ray, sentinel);
+        prop_assert!(st != hall_status::Panic);
+        let (o, dv) = (Vec3::from(ray.origin), Vec3::from(ray.direction));
+        match twin.run(|| rt.trace(&twin, o, dv)) {
+            Ok(t) => {
+                prop_assert_eq!(st, hall_status::Ok);
+                prop_assert_eq!(err, NO_ERROR);
+                let want = c_result(&t);
+                prop_assert!(bytes(&out) == bytes(&want), "c {out:?}\nrust {want:?}");
+                let c = out.color;
+                prop_assert!(!c.r.is_nan() && !c.g.is_nan() && !c.b.is_nan(), "{out:?}");
+                prop_assert_eq!(out.counters.primary, 1);
+                prop_assert_eq!(out.reserved, [0; 3]);
+                // The color alone is the same, bit for bit.
+                let color = twin.run(|| rt.trace_color(&twin, o, dv)).unwrap();
+                prop_assert_eq!(rgb_bits(color.into()), rgb_bits(out.color));
+            }
+            Err(e) => {
+                prop_assert_eq!(st, e.status);
+                prop_assert_eq!(err, e);
+                prop_assert!(bytes(&out) == bytes(&sentinel), "a failed hall_trace wrote {out:?}");
+            }
+        }
+
+        // The same ray in a batch of three between two good rays: every ray gets its own
+        // result, the call the first failure.
+        let good = hall_ray { origin: hall_vec3 { x: 0.0, y: 0.0, z: 10.0 }, direction: hall_vec3 { x: 0.0, y: 0.0, z: -1.0 }, t_max: f32::INFINITY, ..hall_ray::default() };
+        let rays = [good, ray, good];
+        let (bst, berr, results) = trace_batch(&tracer, &scene, &rays, sentinel);
+        let (want_st, want_err, want) = twin_batch(&rt, &twin, &rays);
+        prop_assert_eq!(bst, want_st);
+        prop_assert_eq!(berr, want_err);
+        for (i, (r, w)) in results.iter().zip(&want).enumerate() {
+            prop_assert!(bytes(r) == bytes(w), "result {i}: c {r:?}\nrust {w:?}");
+            prop_assert_eq!(r.reserved, [0; 3], "every byte of every result is written");
+            if r.status != hall_status::Ok {
+                prop_assert_eq!(r.color, hall_rgb::default());
+            }
+        }
+        if results[0].status == hall_status::CallbackFailed {
+            // A callback failure stops the batch: every later ray reports it.
+            prop_assert!(results.iter().all(|r| r.status == hall_status::CallbackFailed));
+        } else {
+            prop_assert!(bytes(&results[1]) == bytes(&match st {
+                hall_status::Ok => out,
+                _ => c_failure(&err),
+            }), "a ray's result in a batch is its result alone");
+        }
+        // The colors alone: the batch's colors and statuses, bit for bit.
+        let (cst, cerr, colors, statuses) = trace_colors(&tracer, &scene, &rays);
+        prop_assert_eq!((cst, cerr), (bst, berr));
+        for i in 0..3 {
+            prop_assert_eq!(rgb_bits(colors[i]), rgb_bits(results[i].color));
+            prop_assert_eq!(statuses[i], results[i].status);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The default scene through the C ABI, beside `Tracer::trace`.
+
+/// A `ListScene` behind C callbacks, as a C host would put its geometry: hits with their
+/// material index and, on the checkerboard, the square's color as a per-hit diffuse override.
+struct ListHost<'a> {
+    scene: &'a ListScene,
+    /// Report the per-hit diffuse override (off: the board is its material's Fdr).
+    diffuse: bool,
+}
+
+unsafe extern "C" fn list_intersect(
+    user: *mut c_void,
+    ray: *const hall_ray,
+    hit: *mut hall_hit,
+) -> i32 {
+    // SAFETY: `user` is the ListHost the test passed; `ray` and `hit` are valid during the call.
+    let (host, ray) = unsafe { (&*(user as *const ListHost), &*ray) };
+    let Some(r) = rust_ray(ray) else { return -1 };
+    match host.scene.intersect(&r) {
+        Some(h) => {
+            let h = if host.diffuse {
+                h
+            } else {
+                Hit { diffuse: None, ..h }
+            };
+            // SAFETY: valid during the call.
+            unsafe { hit.write(c_hit(&h)) };
+            1
+        }
+        None => 0,
+    }
+}
+
+unsafe extern "C" fn list_occlusion(
+    user: *mut c_void,
+    ray: *const hall_ray,
+    t: *mut hall_rgb,
+) -> i32 {
+    // SAFETY: as above.
+    let (host, ray) = unsafe { (&*(user as *const ListHost), &*ray) };
+    let Some(r) = rust_ray(ray) else { return -1 };
+    match host.scene.occlusion(&r, Offset::Robust) {
+        Ok(c) => {
+            // SAFETY: valid during the call.
+            unsafe { t.write(c.into()) };
+            0
+        }
+        Err(_) => 1,
+    }
+}
+
+unsafe extern "C" fn list_background(user: *mut c_void, d: hall_vec3, out: *mut hall_rgb) {
+    // SAFETY: as above.
+    let host = unsafe { &*(user as *const ListHost) };
+    // SAFETY: valid during the call.
+    unsafe { out.write(host.scene.background(d.into()).into()) };
+}
+
+/// The list scene with hall's default occlusion walk (by closest hits), the Rust twin of a C
+/// scene with no occlusion callback.
+struct Walk<'a>(&'a ListScene);
+
+impl Scene for Walk<'_> {
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        self.0.intersect(ray)
+    }
+    fn materials(&self) -> &Materials {
+        self.0.materials()
+    }
+    fn lights(&self) -> &Lights {
+        self.0.lights()
+    }
+    fn ambient(&self) -> Rgb {
+        self.0.ambient()
+    }
+    fn background(&self, d: Vec3) -> Rgb {
+        self.0.background(d)
+    }
+}
+
+fn list_scene(
+    host: &ListHost<'_>,
+    walk: bool,
+    mats: &[hall_material],
+    lights: &[hall_light],
+) -> CScene {
+    let occlusion: hall_occlusion_fn = if walk { None } else { Some(list_occlusion) };
+    let d = desc(
+        host as *const ListHost as *mut c_void,
+        Some(list_intersect),
+        occlusion,
+        Some(list_background),
+        mats,
+        lights,
+        host.scene.ambient().into(),
+        hall_rgb::default(),
+    );
+    let (st, err, s) = new_scene(&d);
+    assert_eq!((st, err), (hall_status::Ok, NO_ERROR));
+    s.unwrap()
+}
+
+#[test]
+fn default_scene_through_c_is_rust_bit_for_bit() {
+    let (scene, cam) = shapes::default_scene(1.0);
+    let (w, h) = if cfg!(miri) { (4, 3) } else { (40, 30) };
+    let rays: Vec<hall_ray> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+            primary(o, d)
+        })
+        .collect();
+    let mats: Vec<hall_material> = scene
+        .materials
+        .as_slice()
+        .iter()
+        .map(hall_material::from)
+        .collect();
+    let lights: Vec<hall_light> = scene
+        .lights
+        .as_slice()
+        .iter()
+        .map(hall_light::from)
+        .collect();
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let (_, _, ct) = new_tracer(None);
+    let ct = ct.unwrap();
+    let host = ListHost {
+        scene: &scene,
+        diffuse: true,
+    };
+    // The board's squares are per-hit overrides: some primary rays must meet them.
+    let overridden = rays
+        .iter()
+        .filter_map(|r| scene.intersect(&Ray::new(r.origin.into(), r.direction.into())))
+        .filter(|h| h.diffuse.is_some())
+        .count();
+    assert!(overridden > 0, "no primary ray meets the checkerboard");
+
+    for walk in [false, true] {
+        let cs = list_scene(&host, walk, &mats, &lights);
+        let walker = Walk(&scene);
+        let rust: &dyn Scene = if walk { &walker } else { &scene };
+        let want: Vec<Trace> = rays
+            .iter()
+            .map(|r| {
+                tracer
+                    .trace(rust, r.origin.into(), r.direction.into())
+                    .unwrap()
+            })
+            .collect();
+        let sentinel = hall_trace_result {
+            reserved: [0xABAB_ABAB; 3],
+            ..hall_trace_result::default()
+        };
+        let (st, err, results) = trace_batch(&ct, &cs, &rays, sentinel);
+        assert_eq!((st, err), (hall_status::Ok, NO_ERROR), "walk {walk}");
+        let (cst, cerr, colors, statuses) = trace_colors(&ct, &cs, &rays);
+        assert_eq!((cst, cerr), (hall_status::Ok, NO_ERROR), "walk {walk}");
+        for (i, ((r, t), c)) in results.iter().zip(&want).zip(&colors).enumerate() {
+            let ctx = format!("walk {walk}, pixel {} {}", i as u32 % w, i as u32 / w);
+            assert_eq!(
+                rgb_bits(r.color),
+                rgb_bits(t.color.into()),
+                "{ctx}: batch color"
+            );
+            assert_eq!(rgb_bits(*c), rgb_bits(t.color.into()), "{ctx}: colors");
+            assert_eq!(statuses[i], hall_status::Ok, "{ctx}");
+            match t.first {
+                Some(f) => {
+                    assert_eq!(
+                        r.first_distance.to_bits(),
+                        f.t.to_bits(),
+                        "{ctx}: first_distance"
+                    );
+                    assert_eq!(r.first_material, f.material, "{ctx}: first_material");
+                    assert_eq!(
+                        bits3(r.first_normal.into()),
+                        bits3(f.normal),
+                        "{ctx}: first_normal"
+                    );
+                }
+                None => {
+                    assert_eq!(r.first_distance, 0.0, "{ctx}: first_distance of a miss");
+                    assert_eq!(
+                        r.first_material,
+                        u32::MAX,
+                        "{ctx}: first_material of a miss"
+                    );
+                    assert_eq!(r.first_normal, hall_vec3::default(), "{ctx}");
+                }
+            }
+            let full = c_result(t);
+            assert!(bytes(r) == bytes(&full), "{ctx}: c {r:?}\nrust {full:?}");
+        }
+        // The same rays one by one through hall_trace.
+        for (r, t) in rays.iter().zip(&want).step_by(7) {
+            let (st, _, out) = trace(&ct, &cs, r, sentinel);
+            assert_eq!(st, hall_status::Ok);
+            assert!(bytes(&out) == bytes(&c_result(t)));
+        }
+    }
+
+    // Without the override the board is its material's own color: the flag is read.
+    let plain = ListHost {
+        scene: &scene,
+        diffuse: false,
+    };
+    let cs = list_scene(&plain, false, &mats, &lights);
+    let (_, _, colors, _) = trace_colors(&ct, &cs, &rays);
+    let (_, _, textured, _) = trace_colors(&ct, &list_scene(&host, false, &mats, &lights), &rays);
+    let differ = colors
+        .iter()
+        .zip(&textured)
+        .filter(|(a, b)| rgb_bits(**a) != rgb_bits(**b))
+        .count();
+    assert!(differ > 0, "HALL_HIT_FLAG_DIFFUSE changed nothing");
+}
+
+/// One query a scene saw: (primary index, kind, depth, origin, direction, t_max, occlusion).
+type Query = (u32, u32, u32, [u32; 3], [u32; 3], u32, bool);
+
+/// The default scene behind recording callbacks, and its Rust twin recording the same way.
+struct Recording<'a> {
+    scene: &'a ListScene,
+    primary: Cell<u32>,
+    seen: core::cell::RefCell<Vec<Query>>,
+}
+
+impl Recording<'_> {
+    fn record(&self, primary: u32, r: &Ray, occlusion: bool) {
+        self.seen.borrow_mut().push((
+            primary,
+            r.kind as u32,
+            r.depth,
+            bits3(r.origin),
+            bits3(r.direction),
+            r.t_max.to_bits(),
+            occlusion,
+        ));
+    }
+}
+
+unsafe extern "C" fn rec_intersect(
+    user: *mut c_void,
+    ray: *const hall_ray,
+    hit: *mut hall_hit,
+) -> i32 {
+    // SAFETY: `user` is the Recording the test passed; `ray` and `hit` are valid during the
+    // call.
+    let (rec, ray) = unsafe { (&*(user as *const Recording), &*ray) };
+    let Some(r) = rust_ray(ray) else { return -1 };
+    rec.record(ray.primary, &r, false);
+    match rec.scene.intersect(&r) {
+        Some(h) => {
+            // SAFETY: valid during the call.
+            unsafe { hit.write(c_hit(&h)) };
+            1
+        }
+        None => 0,
+    }
+}
+
+unsafe extern "C" fn rec_occlusion(
+    user: *mut c_void,
+    ray: *const hall_ray,
+    t: *mut hall_rgb,
+) -> i32 {
+    // SAFETY: as above.
+    let (rec, ray) = unsafe { (&*(user as *const Recording), &*ray) };
+    let Some(r) = rust_ray(ray) else { return -1 };
+    rec.record(ray.primary, &r, true);
+    match rec.scene.occlusion(&r, Offset::Robust) {
+        Ok(c) => {
+            // SAFETY: valid during the call.
+            unsafe { t.write(c.into()) };
+            0
+        }
+        Err(_) => 1,
+    }
+}
+
+impl Scene for Recording<'_> {
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        self.record(self.primary.get(), ray, false);
+        self.scene.intersect(ray)
+    }
+    fn occlusion(&self, ray: &Ray, offset: Offset) -> Result<Rgb, Problem> {
+        self.record(self.primary.get(), ray, true);
+        self.scene.occlusion(ray, offset)
+    }
+    fn materials(&self) -> &Materials {
+        self.scene.materials()
+    }
+    fn lights(&self) -> &Lights {
+        self.scene.lights()
+    }
+    fn ambient(&self) -> Rgb {
+        self.scene.ambient()
+    }
+    fn background(&self, d: Vec3) -> Rgb {
+        self.scene.background(d)
+    }
+}
+
+/// The callbacks see the rays the Rust scene sees, in the same order, bit for bit, with their
+/// kind, depth, `t_max` and (in a batch) the index of their primary ray.
+#[test]
+fn callbacks_see_the_rays_rust_scenes_see() {
+    for (scene, cam) in [shapes::default_scene(1.0), shapes::glass_scene(1.0)] {
+        let (w, h) = if cfg!(miri) { (3, 2) } else { (16, 12) };
+        let rays: Vec<hall_ray> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|(x, y)| {
+                let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+                primary(o, d)
+            })
+            .collect();
+        let mats: Vec<hall_material> = scene
+            .materials
+            .as_slice()
+            .iter()
+            .map(hall_material::from)
+            .collect();
+        let lights: Vec<hall_light> = scene
+            .lights
+            .as_slice()
+            .iter()
+            .map(hall_light::from)
+            .collect();
+        let c = Recording {
+            scene: &scene,
+            primary: Cell::new(0),
+            seen: Default::default(),
+        };
+        let d = desc(
+            &c as *const Recording as *mut c_void,
+            Some(rec_intersect),
+            Some(rec_occlusion),
+            None,
+            &mats,
+            &lights,
+            scene.ambient.into(),
+            hall_rgb::default(),
+        );
+        let cs = new_scene(&d).2.unwrap();
+        let ct = new_tracer(None).2.unwrap();
+        let (st, _, _) = trace_batch(&ct, &cs, &rays, hall_trace_result::default());
+        assert_eq!(st, hall_status::Ok);
+        let rust = Recording {
+            scene: &scene,
+            primary: Cell::new(0),
+            seen: Default::default(),
+        };
+        let tracer = Tracer::new(Settings::default()).unwrap();
+        for (i, r) in rays.iter().enumerate() {
+            rust.primary.set(i as u32);
+            tracer
+                .trace(&rust, r.origin.into(), r.direction.into())
+                .unwrap();
+        }
+        let (a, b) = (c.seen.into_inner(), rust.seen.into_inner());
+        assert!(a.iter().any(|q| q.1 == RayKind::Transmission as u32));
+        assert!(a.iter().any(|q| q.1 == RayKind::Shadow as u32 && q.6));
+        assert_eq!(a.len(), b.len());
+        for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+            assert_eq!(x, y, "query {i}");
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input: the C ABI's detail is the Rust tracer's problem, for the same ray.
+
+/// Which ray gets the bad hit: the primary ray, or the shadow rays of the default occlusion
+/// walk (the primary ray then gets a good hit, lit by one light).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Via {
+    Primary,
+    ShadowWalk,
+}
+
+/// A host whose primary ray hits a matte floor at the origin and whose shadow rays (walked
+/// with closest hits) meet an opaque occluder halfway to the light, one of them spoiled by
+/// `spoil`.
+#[derive(Clone, Copy)]
+struct BadHost {
+    via: Via,
+    spoil: fn(&mut hall_hit, &hall_ray),
+}
+
+impl BadHost {
+    fn answer(&self, ray: &hall_ray) -> Option<hall_hit> {
+        let up = hall_vec3 {
+            x: 0.0,
+            y: 1.0,
+            z: 0.0,
+        };
+        let mut h = match ray.kind {
+            0 => hall_hit {
+                t: 2.0,
+                point: hall_vec3::default(),
+                geometric_normal: up,
+                shading_normal: up,
+                ..hall_hit::default()
+            },
+            3 => hall_hit {
+                t: 1.0,
+                point: hall_vec3 {
+                    x: 0.0,
+                    y: 1.0,
+                    z: 0.0,
+                },
+                geometric_normal: hall_vec3 {
+                    x: 0.0,
+                    y: -1.0,
+                    z: 0.0,
+                },
+                shading_normal: hall_vec3 {
+                    x: 0.0,
+                    y: -1.0,
+                    z: 0.0,
+                },
+                ..hall_hit::default()
+            },
+            _ => return None,
+        };
+        let target = match self.via {
+            Via::Primary => 0,
+            Via::ShadowWalk => 3,
+        };
+        if ray.kind == target {
+            (self.spoil)(&mut h, ray);
+        }
+        Some(h)
+    }
+}
+
+unsafe extern "C" fn bad_intersect(
+    user: *mut c_void,
+    ray: *const hall_ray,
+    hit: *mut hall_hit,
+) -> i32 {
+    // SAFETY: `user` is the BadHost the test passed; `ray` and `hit` are valid during the call.
+    let (host, ray) = unsafe { (&*(user as *const BadHost), &*ray) };
+    match host.answer(ray) {
+        Some(h) => {
+            // SAFETY: valid during the call.
+            unsafe { hit.write(h) };
+            1
+        }
+        None => 0,
+    }
+}
+
+/// The Rust twin of a [`BadHost`] scene (no occlusion of its own: hall's walk).
+struct BadScene {
+    host: BadHost,
+    materials: Materials,
+    lights: Lights,
+}
+
+impl Scene for BadScene {
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let c = hall_ray {
+            origin: ray.origin.into(),
+            direction: ray.direction.into(),
+            t_max: ray.t_max,
+            kind: ray.kind as u32,
+            depth: ray.depth,
+            primary: 0,
+        };
+        // A hit Rust cannot express (an unknown flag bit) is a miss here; its case says so.
+        self.host.answer(&c).and_then(|h| rust_hit(&h).ok())
+    }
+    fn materials(&self) -> &Materials {
+        &self.materials
+    }
+    fn lights(&self) -> &Lights {
+        &self.lights
+    }
+    fn ambient(&self) -> Rgb {
+        Rgb::splat(0.1)
+    }
+}
+
+#[allow(clippy::type_complexity)]
+const BAD_HITS: [(&str, fn(&mut hall_hit, &hall_ray), Problem, bool); 19] = [
+    ("t = 0", |h, _| h.t = 0.0, Problem::HitDistance, false),
+    ("t = -1", |h, _| h.t = -1.0, Problem::HitDistance, false),
+    (
+        "t = NaN",
+        |h, _| h.t = f32::NAN,
+        Problem::HitDistance,
+        false,
+    ),
+    (
+        "t = inf",
+        |h, _| h.t = f32::INFINITY,
+        Problem::HitDistance,
+        false,
+    ),
+    (
+        "t > t_max",
+        |h, r| h.t = r.t_max * 2.0,
+        Problem::HitBeyondTMax,
+        true,
+    ),
+    (
+        "NaN point",
+        |h, _| h.point.y = f32::NAN,
+        Problem::HitPoint,
+        false,
+    ),
+    (
+        "error NaN",
+        |h, _| h.error = f32::NAN,
+        Problem::HitErrorBound,
+        false,
+    ),
+    (
+        "error -1",
+        |h, _| h.error = -1.0,
+        Problem::HitErrorBound,
+        false,
+    ),
+    (
+        "error inf",
+        |h, _| h.error = f32::INFINITY,
+        Problem::HitErrorBound,
+        false,
+    ),
+    (
+        "zero geometric normal",
+        |h, _| h.geometric_normal = hall_vec3::default(),
+        Problem::GeometricNormal,
+        false,
+    ),
+    (
+        "NaN geometric normal",
+        |h, _| h.geometric_normal.x = f32::NAN,
+        Problem::GeometricNormal,
+        false,
+    ),
+    (
+        "zero shading normal",
+        |h, _| h.shading_normal = hall_vec3::default(),
+        Problem::ShadingNormal,
+        false,
+    ),
+    (
+        "NaN shading normal",
+        |h, _| h.shading_normal.z = f32::NAN,
+        Problem::ShadingNormal,
+        false,
+    ),
+    (
+        "material out of range",
+        |h, _| h.material = 2,
+        Problem::MaterialId,
+        false,
+    ),
+    (
+        "material u32::MAX",
+        |h, _| h.material = u32::MAX,
+        Problem::MaterialId,
+        false,
+    ),
+    (
+        "NaN diffuse",
+        |h, _| {
+            h.flags = hall_hit_flag::Diffuse as u32;
+            h.diffuse = hall_rgb {
+                r: 0.5,
+                g: f32::NAN,
+                b: 0.5,
+            }
+        },
+        Problem::DiffuseOverride,
+        false,
+    ),
+    (
+        "negative diffuse",
+        |h, _| {
+            h.flags = hall_hit_flag::Diffuse as u32;
+            h.diffuse = hall_rgb {
+                r: 0.5,
+                g: 0.5,
+                b: -0.25,
+            }
+        },
+        Problem::DiffuseOverride,
+        false,
+    ),
+    (
+        "unknown flag bit",
+        |h, _| h.flags = 1 << 7,
+        Problem::HitFlags,
+        false,
+    ),
+    (
+        "unknown flag bit with the diffuse one",
+        |h, _| {
+            h.flags = 1 | 1 << 31;
+            h.diffuse = hall_rgb {
+                r: 0.5,
+                g: 0.5,
+                b: 0.5,
+            }
+        },
+        Problem::HitFlags,
+        false,
+    ),
+];
+
+#[test]
+fn bad_hits_give_the_rust_problem_for_the_same_ray() {
+    let matte = Material::matte(Rgb::splat(0.6));
+    let materials =
+        Materials::new(vec![matte, Material::plastic(Rgb::new(0.2, 0.3, 0.9))]).unwrap();
+    let light = Light::point(Vec3::new(0.0, 5.0, 0.0), Rgb::WHITE);
+    let mats: Vec<hall_material> = materials
+        .as_slice()
+        .iter()
+        .map(hall_material::from)
+        .collect();
+    let lights = [hall_light::from(&light)];
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let ct = new_tracer(None).2.unwrap();
+    let (o, dir) = (Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.0, -1.0, 0.0));
+    let ray = primary(o, dir);
+
+    // The unspoiled scene traces the same in both, through either path.
+    for via in [Via::Primary, Via::ShadowWalk] {
+        let host = BadHost {
+            via,
+            spoil: |_, _| {},
+        };
+        let twin = BadScene {
+            host,
+            materials: materials.clone(),
+            lights: Lights::new(vec![light]).unwrap(),
+        };
+        let cs = new_scene(&desc(
+            &host as *const BadHost as *mut c_void,
+            Some(bad_intersect),
+            None,
+            None,
+            &mats,
+            &lights,
+            Rgb::splat(0.1).into(),
+            hall_rgb::default(),
+        ))
+        .2
+        .unwrap();
+        let t = tracer.trace(&twin, o, dir).unwrap();
+        assert_eq!(
+            t.counters.shadow, 1,
+            "the floor is lit through one shadow ray"
+        );
+        let (st, _, out) = trace(&ct, &cs, &ray, hall_trace_result::default());
+        assert_eq!(st, hall_status::Ok);
+        assert!(bytes(&out) == bytes(&c_result(&t)));
+    }
+
+    for (name, spoil, problem, shadow_only) in BAD_HITS {
+        for via in [Via::Primary, Via::ShadowWalk] {
+            if shadow_only && via == Via::Primary {
+                continue;
+            }
+            let ctx = format!("{name} via {via:?}");
+            let host = BadHost { via, spoil };
+            let twin = BadScene {
+                host,
+                materials: materials.clone(),
+                lights: Lights::new(vec![light]).unwrap(),
+            };
+            let d = desc(
+                &host as *const BadHost as *mut c_void,
+                Some(bad_intersect),
+                None,
+                None,
+                &mats,
+                &lights,
+                Rgb::splat(0.1).into(),
+                hall_rgb::default(),
+            );
+            let cs = new_scene(&d).2.unwrap();
+            let kind = match via {
+                Via::Primary => RayKind::Primary,
+                Via::ShadowWalk => RayKind::Shadow,
+            };
+            let want = hall_error {
+                status: hall_status::InvalidHit,
+                detail: problem.code(),
+                ray_kind: kind as u32,
+                depth: 0,
+                index: u64::MAX,
+            };
+            // Rust: the same problem, ray kind and depth (a flag bit has no Rust form).
+            if problem != Problem::HitFlags {
+                let e = tracer.trace(&twin, o, dir).unwrap_err();
+                assert_eq!(
+                    e,
+                    TraceError::InvalidHit {
+                        problem,
+                        kind,
+                        depth: 0
+                    },
+                    "{ctx}"
+                );
+                assert_eq!(c_error(&e), want, "{ctx}");
+            }
+            let sentinel = hall_trace_result {
+                reserved: [0xABAB_ABAB; 3],
+                ..hall_trace_result::default()
+            };
+            let (st, err, out) = trace(&ct, &cs, &ray, sentinel);
+            assert_eq!(
+                (st, err),
+                (hall_status::InvalidHit, want),
+                "{ctx}: hall_trace"
+            );
+            assert!(
+                bytes(&out) == bytes(&sentinel),
+                "{ctx}: a failed hall_trace wrote its output"
+            );
+            let (st, err, results) = trace_batch(&ct, &cs, &[ray], sentinel);
+            assert_eq!(st, hall_status::RaysFailed, "{ctx}");
+            assert_eq!(err, hall_error { index: 0, ..want }, "{ctx}");
+            assert!(
+                bytes(&results[0]) == bytes(&c_failure(&want)),
+                "{ctx}: {:?}",
+                results[0]
+            );
+            let (st, err, colors, statuses) = trace_colors(&ct, &cs, &[ray]);
+            assert_eq!(st, hall_status::RaysFailed, "{ctx}");
+            assert_eq!(err, hall_error { index: 0, ..want }, "{ctx}");
+            assert_eq!(
+                (colors[0], statuses[0]),
+                (hall_rgb::default(), hall_status::InvalidHit),
+                "{ctx}"
+            );
+        }
+    }
+}
+
+/// A host whose primary ray hits the lit floor of [`BadHost`] and whose occlusion callback
+/// or background callback answers `answer` (with return value `rc`).
+#[derive(Clone, Copy)]
+struct AnswerHost {
+    rc: i32,
+    answer: hall_rgb,
+    /// The intersect callback's return value for the primary ray (1: the floor).
+    hit_rc: i32,
+}
+
+unsafe extern "C" fn answer_intersect(
+    user: *mut c_void,
+    ray: *const hall_ray,
+    hit: *mut hall_hit,
+) -> i32 {
+    // SAFETY: `user` is the AnswerHost the test passed; `ray` and `hit` are valid during the call.
+    let (host, ray) = unsafe { (&*(user as *const AnswerHost), &*ray) };
+    if ray.kind != 0 {
+        return 0;
+    }
+    let up = hall_vec3 {
+        x: 0.0,
+        y: 1.0,
+        z: 0.0,
+    };
+    // SAFETY: valid during the call.
+    unsafe {
+        hit.write(hall_hit {
+            t: 2.0,
+            geometric_normal: up,
+            shading_normal: up,
+            ..hall_hit::default()
+        })
+    };
+    host.hit_rc
+}
+
+unsafe extern "C" fn answer_occlusion(
+    user: *mut c_void,
+    _ray: *const hall_ray,
+    t: *mut hall_rgb,
+) -> i32 {
+    // SAFETY: as above.
+    let host = unsafe { &*(user as *const AnswerHost) };
+    // SAFETY: valid during the call.
+    unsafe { t.write(host.answer) };
+    host.rc
+}
+
+unsafe extern "C" fn answer_background(user: *mut c_void, _d: hall_vec3, out: *mut hall_rgb) {
+    // SAFETY: as above.
+    let host = unsafe { &*(user as *const AnswerHost) };
+    // SAFETY: valid during the call.
+    unsafe { out.write(host.answer) };
+}
+
+/// The Rust twin of an [`AnswerHost`] scene: `occlusion` answers as the callback does (a
+/// positive return value is [`Problem::CallbackResult`]); `background` answers `answer`.
+struct AnswerScene {
+    host: AnswerHost,
+    materials: Materials,
+    lights: Lights,
+    hit: bool,
+}
+
+impl Scene for AnswerScene {
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        (self.hit && ray.kind == RayKind::Primary).then(|| Hit::new(2.0, Vec3::ZERO, Vec3::Y, 0))
+    }
+    fn occlusion(&self, _ray: &Ray, _offset: Offset) -> Result<Rgb, Problem> {
+        match self.host.rc {
+            0 => Ok(self.host.answer.into()),
+            _ => Err(Problem::CallbackResult),
+        }
+    }
+    fn materials(&self) -> &Materials {
+        &self.materials
+    }
+    fn lights(&self) -> &Lights {
+        &self.lights
+    }
+    fn background(&self, _d: Vec3) -> Rgb {
+        self.host.answer.into()
+    }
+}
+
+#[test]
+fn bad_callback_answers_give_the_rust_problem() {
+    let materials = Materials::new(vec![Material::matte(Rgb::splat(0.6))]).unwrap();
+    let light = Light::point(Vec3::new(0.0, 5.0, 0.0), Rgb::WHITE);
+    let mats: Vec<hall_material> = materials
+        .as_slice()
+        .iter()
+        .map(hall_material::from)
+        .collect();
+    let lights = [hall_light::from(&light)];
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let ct = new_tracer(None).2.unwrap();
+    let (o, dir) = (Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.0, -1.0, 0.0));
+    let ray = primary(o, dir);
+    let rgb = |r, g, b| hall_rgb { r, g, b };
+    // (what, occlusion (true) or background callback, return value, answer, primary hit rc,
+    // the problem and the kind of the ray that met it; None: no Rust twin, the detail given).
+    #[allow(clippy::type_complexity)]
+    let cases: [(&str, bool, i32, hall_rgb, i32, Option<Problem>, RayKind); 11] = [
+        (
+            "NaN transmittance",
+            true,
+            0,
+            rgb(1.0, f32::NAN, 1.0),
+            1,
+            Some(Problem::Transmittance),
+            RayKind::Shadow,
+        ),
+        (
+            "negative transmittance",
+            true,
+            0,
+            rgb(1.0, 1.0, -0.5),
+            1,
+            Some(Problem::Transmittance),
+            RayKind::Shadow,
+        ),
+        (
+            "infinite transmittance",
+            true,
+            0,
+            rgb(f32::INFINITY, 1.0, 1.0),
+            1,
+            Some(Problem::Transmittance),
+            RayKind::Shadow,
+        ),
+        (
+            "occlusion returns 1",
+            true,
+            1,
+            rgb(1.0, 1.0, 1.0),
+            1,
+            Some(Problem::CallbackResult),
+            RayKind::Shadow,
+        ),
+        (
+            "occlusion returns 7",
+            true,
+            7,
+            rgb(1.0, 1.0, 1.0),
+            1,
+            Some(Problem::CallbackResult),
+            RayKind::Shadow,
+        ),
+        (
+            "NaN background",
+            false,
+            0,
+            rgb(f32::NAN, 0.0, 0.0),
+            0,
+            Some(Problem::Background),
+            RayKind::Primary,
+        ),
+        (
+            "negative background",
+            false,
+            0,
+            rgb(0.0, -1.0, 0.0),
+            0,
+            Some(Problem::Background),
+            RayKind::Primary,
+        ),
+        (
+            "infinite background",
+            false,
+            0,
+            rgb(0.0, 0.0, f32::INFINITY),
+            0,
+            Some(Problem::Background),
+            RayKind::Primary,
+        ),
+        // Callback return values have no Rust form: the C contract alone.
+        (
+            "intersect returns 2",
+            true,
+            0,
+            rgb(1.0, 1.0, 1.0),
+            2,
+            None,
+            RayKind::Primary,
+        ),
+        (
+            "intersect returns i32::MAX",
+            true,
+            0,
+            rgb(1.0, 1.0, 1.0),
+            i32::MAX,
+            None,
+            RayKind::Primary,
+        ),
+        (
+            "intersect returns -1",
+            true,
+            0,
+            rgb(1.0, 1.0, 1.0),
+            -1,
+            None,
+            RayKind::Primary,
+        ),
+    ];
+    for (name, occ, rc, answer, hit_rc, problem, kind) in cases {
+        let host = AnswerHost { rc, answer, hit_rc };
+        let d = desc(
+            &host as *const AnswerHost as *mut c_void,
+            Some(answer_intersect),
+            if occ { Some(answer_occlusion) } else { None },
+            if occ { None } else { Some(answer_background) },
+            &mats,
+            &lights,
+            hall_rgb::default(),
+            hall_rgb::default(),
+        );
+        let cs = new_scene(&d).2.unwrap();
+        let want = match (problem, hit_rc) {
+            (Some(p), _) => {
+                let twin = AnswerScene {
+                    host,
+                    materials: materials.clone(),
+                    lights: Lights::new(vec![light]).unwrap(),
+                    hit: hit_rc == 1,
+                };
+                let e = tracer.trace(&twin, o, dir).unwrap_err();
+                assert_eq!(
+                    e,
+                    TraceError::InvalidHit {
+                        problem: p,
+                        kind,
+                        depth: 0
+                    },
+                    "{name}"
+                );
+                c_error(&e)
+            }
+            (None, x) if x < 0 => hall_error {
+                ray_kind: kind as u32,
+                ..error(hall_status::CallbackFailed, None)
+            },
+            (None, _) => hall_error {
+                ray_kind: kind as u32,
+                ..error(hall_status::InvalidHit, Some(Problem::CallbackResult))
+            },
+        };
+        let sentinel = hall_trace_result {
+            reserved: [0xABAB_ABAB; 3],
+            ..hall_trace_result::default()
+        };
+        let (st, err, out) = trace(&ct, &cs, &ray, sentinel);
+        assert_eq!((st, err), (want.status, want), "{name}");
+        assert!(bytes(&out) == bytes(&sentinel), "{name}");
+        let (st, err, results) = trace_batch(&ct, &cs, &[ray, ray], sentinel);
+        assert_eq!(st, hall_status::RaysFailed, "{name}");
+        assert_eq!(err, hall_error { index: 0, ..want }, "{name}");
+        for r in &results {
+            assert!(bytes(r) == bytes(&c_failure(&want)), "{name}: {r:?}");
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Preparing: hall_scene_new and hall_tracer_new give the Rust problem for the same entry.
+
+unsafe extern "C" fn miss(_: *mut c_void, _: *const hall_ray, _: *mut hall_hit) -> i32 {
+    0
+}
+
+fn scene_new_with(
+    mats: &[hall_material],
+    lights: &[hall_light],
+    ambient: hall_rgb,
+    background: hall_rgb,
+) -> (hall_status, hall_error) {
+    let d = desc(
+        ptr::null_mut(),
+        Some(miss),
+        None,
+        None,
+        mats,
+        lights,
+        ambient,
+        background,
+    );
+    let (st, err, _) = new_scene(&d);
+    (st, err)
+}
+
+#[test]
+fn bad_tables_give_the_rust_problem_for_the_same_entry() {
+    let good = Material::matte(Rgb::splat(0.5));
+    let rgb = Rgb::new;
+    let bad_materials = [
+        Material { ksr: -1.0, ..good },
+        Material {
+            kst: f32::NAN,
+            ..good
+        },
+        Material {
+            kdr: f32::INFINITY,
+            ..good
+        },
+        Material {
+            fdr: rgb(0.5, -0.1, 0.5),
+            ..good
+        },
+        Material {
+            fdr: rgb(0.5, 0.5, f32::NAN),
+            ..good
+        },
+        Material {
+            fsr: Fresnel::Constant(rgb(f32::NAN, 0.0, 0.0)),
+            ..good
+        },
+        Material {
+            fst: Fresnel::SchlickF0(rgb(0.0, -1.0, 0.0)),
+            ..good
+        },
+        Material {
+            fsr: Fresnel::Conductor {
+                eta: rgb(0.0, 1.0, 1.0),
+                k: Rgb::WHITE,
+            },
+            ..good
+        },
+        Material {
+            fsr: Fresnel::Conductor {
+                eta: Rgb::WHITE,
+                k: rgb(1.0, -1.0, 1.0),
+            },
+            ..good
+        },
+        Material { n: -1.0, ..good },
+        Material {
+            n_t: f32::NAN,
+            ..good
+        },
+        Material { ior: 0.0, ..good },
+        Material {
+            ior: f32::INFINITY,
+            ..good
+        },
+        Material {
+            tr: Attenuation::Exponential(rgb(f32::NAN, 1.0, 1.0)),
+            ..good
+        },
+        Material {
+            tt: Attenuation::Glassner(rgb(1.0, 1.0, -1.0)),
+            ..good
+        },
+    ];
+    for (i, bad) in bad_materials.iter().enumerate() {
+        let rust = Materials::new(vec![good, good, *bad]).unwrap_err();
+        assert_eq!(rust.index, 2, "material case {i}");
+        let table = [good, good, *bad].map(|m| hall_material::from(&m));
+        let (st, err) = scene_new_with(&table, &[], hall_rgb::default(), hall_rgb::default());
+        assert_eq!(st, hall_status::InvalidMaterial, "material case {i}");
+        assert_eq!(
+            err,
+            hall_error {
+                index: 2,
+                ..error(hall_status::InvalidMaterial, Some(rust.problem))
+            },
+            "material case {i}: {bad:?}"
+        );
+        let mut err = JUNK_ERROR;
+        // SAFETY: a readable material, a writable error.
+        assert_eq!(
+            unsafe { hall_material_validate(&table[2], &mut err) },
+            hall_status::InvalidMaterial
+        );
+        assert_eq!(
+            err,
+            error(hall_status::InvalidMaterial, Some(rust.problem)),
+            "material case {i}"
+        );
+    }
+    // Values outside an enum have no Rust form: MaterialValue, at that entry.
+    let g = hall_material::from(&good);
+    for m in [
+        hall_material {
+            fsr: hall_fresnel { kind: 5, ..g.fsr },
+            ..g
+        },
+        hall_material {
+            fst: hall_fresnel {
+                kind: u32::MAX,
+                ..g.fst
+            },
+            ..g
+        },
+        hall_material {
+            tr: hall_attenuation { kind: 3, ..g.tr },
+            ..g
+        },
+        hall_material {
+            tt: hall_attenuation { kind: 99, ..g.tt },
+            ..g
+        },
+        hall_material {
+            specular_lobe: 2,
+            ..g
+        },
+        hall_material {
+            transmission_lobe: u32::MAX,
+            ..g
+        },
+    ] {
+        let (st, err) = scene_new_with(&[g, m], &[], hall_rgb::default(), hall_rgb::default());
+        assert_eq!(
+            (st, err),
+            (
+                hall_status::InvalidMaterial,
+                hall_error {
+                    index: 1,
+                    ..error(hall_status::InvalidMaterial, Some(Problem::MaterialValue))
+                }
+            )
+        );
+    }
+
+    let light = Light::point(Vec3::new(1.0, 2.0, 3.0), Rgb::WHITE);
+    let bad_lights = [
+        Light::point(Vec3::new(f32::NAN, 0.0, 0.0), Rgb::WHITE),
+        Light::point(Vec3::new(0.0, f32::INFINITY, 0.0), Rgb::WHITE),
+        Light::point(Vec3::ZERO, rgb(1.0, -1.0, 1.0)),
+        Light::point(Vec3::ZERO, rgb(f32::INFINITY, 1.0, 1.0)),
+        Light::Directional {
+            direction: Vec3::ZERO,
+            intensity: Rgb::WHITE,
+        },
+        Light::Directional {
+            direction: Vec3::new(f32::NAN, 1.0, 0.0),
+            intensity: Rgb::WHITE,
+        },
+        Light::directional(Vec3::Y, rgb(0.0, 0.0, f32::NAN)),
+    ];
+    for (i, bad) in bad_lights.iter().enumerate() {
+        let rust = Lights::new(vec![light, *bad]).unwrap_err();
+        assert_eq!(rust.index, 1, "light case {i}");
+        let list = [light, *bad].map(|l| hall_light::from(&l));
+        let (st, err) = scene_new_with(&[], &list, hall_rgb::default(), hall_rgb::default());
+        assert_eq!(st, hall_status::InvalidArgument, "light case {i}");
+        assert_eq!(
+            err,
+            hall_error {
+                index: 1,
+                ..error(hall_status::InvalidArgument, Some(rust.problem))
+            },
+            "light case {i}: {bad:?}"
+        );
+        let mut err = JUNK_ERROR;
+        // SAFETY: a readable light, a writable error.
+        assert_eq!(
+            unsafe { hall_light_validate(&list[1], &mut err) },
+            hall_status::InvalidArgument
+        );
+        assert_eq!(
+            err,
+            error(hall_status::InvalidArgument, Some(rust.problem)),
+            "light case {i}"
+        );
+    }
+    let l = hall_light::from(&light);
+    for bad in [
+        hall_light { kind: 2, ..l },
+        hall_light {
+            kind: u32::MAX,
+            ..l
+        },
+        hall_light { falloff: 2, ..l },
+    ] {
+        let (st, err) = scene_new_with(&[], &[l, l, bad], hall_rgb::default(), hall_rgb::default());
+        assert_eq!(
+            (st, err),
+            (
+                hall_status::InvalidArgument,
+                hall_error {
+                    index: 2,
+                    ..error(hall_status::InvalidArgument, Some(Problem::LightValue))
+                }
+            )
+        );
+    }
+
+    // The environment: C rejects it when preparing; Rust when tracing (the ambient light for
+    // every ray, the background for a ray that escapes), with the same problem.
+    struct Empty(Materials, Lights, Rgb, Rgb);
+    impl Scene for Empty {
+        fn intersect(&self, _: &Ray) -> Option<Hit> {
+            None
+        }
+        fn materials(&self) -> &Materials {
+            &self.0
+        }
+        fn lights(&self) -> &Lights {
+            &self.1
+        }
+        fn ambient(&self) -> Rgb {
+            self.2
+        }
+        fn background(&self, _: Vec3) -> Rgb {
+            self.3
+        }
+    }
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    for (ambient, background) in [
+        (rgb(f32::NAN, 0.0, 0.0), Rgb::BLACK),
+        (rgb(0.0, -0.1, 0.0), Rgb::BLACK),
+        (Rgb::splat(0.1), rgb(0.0, 0.0, f32::INFINITY)),
+        (Rgb::splat(0.1), rgb(-1.0, 0.0, 0.0)),
+    ] {
+        let scene = Empty(Materials::default(), Lights::default(), ambient, background);
+        let e = tracer.trace(&scene, Vec3::ZERO, Vec3::Z).unwrap_err();
+        let (st, err) = scene_new_with(&[], &[], ambient.into(), background.into());
+        assert_eq!(
+            (st, err),
+            (
+                hall_status::InvalidArgument,
+                error(hall_status::InvalidArgument, Some(e.problem()))
+            ),
+            "{ambient:?} {background:?}"
+        );
+    }
+    // The desc's own fields.
+    let base = desc(
+        ptr::null_mut(),
+        Some(miss),
+        None,
+        None,
+        &[],
+        &[],
+        hall_rgb::default(),
+        hall_rgb::default(),
+    );
+    for (d, want) in [
+        (
+            hall_scene_desc { size: 0, ..base },
+            error(hall_status::InvalidArgument, Some(Problem::StructSize)),
+        ),
+        (
+            hall_scene_desc {
+                size: base.size - 8,
+                ..base
+            },
+            error(hall_status::InvalidArgument, Some(Problem::StructSize)),
+        ),
+        (
+            hall_scene_desc {
+                reserved: 1,
+                ..base
+            },
+            error(hall_status::InvalidArgument, Some(Problem::Reserved)),
+        ),
+        (
+            hall_scene_desc {
+                intersect: None,
+                ..base
+            },
+            error(hall_status::NullArgument, None),
+        ),
+        (
+            hall_scene_desc {
+                materials: ptr::null(),
+                material_count: 1,
+                ..base
+            },
+            error(hall_status::NullArgument, None),
+        ),
+        (
+            hall_scene_desc {
+                lights: ptr::null(),
+                light_count: 3,
+                ..base
+            },
+            error(hall_status::NullArgument, None),
+        ),
+        (
+            hall_scene_desc {
+                material_count: usize::MAX,
+                ..base
+            },
+            error(hall_status::InvalidArgument, Some(Problem::Count)),
+        ),
+        (
+            hall_scene_desc {
+                light_count: usize::MAX,
+                ..base
+            },
+            error(hall_status::InvalidArgument, Some(Problem::Count)),
+        ),
+    ] {
+        let (st, err, _) = new_scene(&d);
+        assert_eq!((st, err), (want.status, want), "{d:?}");
+    }
+}
+
+#[test]
+fn bad_settings_give_the_rust_problem() {
+    let s = Settings::default();
+    let bad = [
+        Settings { epsilon: -1.0, ..s },
+        Settings {
+            epsilon: f32::NAN,
+            ..s
+        },
+        Settings {
+            epsilon: f32::INFINITY,
+            ..s
+        },
+        Settings {
+            offset: Offset::Fixed(-1e-4),
+            ..s
+        },
+        Settings {
+            offset: Offset::Fixed(f32::NAN),
+            ..s
+        },
+        Settings {
+            offset: Offset::Fixed(f32::INFINITY),
+            ..s
+        },
+        Settings {
+            outside: Medium {
+                ior: 0.0,
+                ..s.outside
+            },
+            ..s
+        },
+        Settings {
+            outside: Medium {
+                ior: f32::NAN,
+                ..s.outside
+            },
+            ..s
+        },
+        Settings {
+            outside: Medium {
+                ior: -1.5,
+                ..s.outside
+            },
+            ..s
+        },
+        Settings {
+            outside: Medium {
+                attenuation: Attenuation::Exponential(Rgb::new(f32::NAN, 1.0, 1.0)),
+                ..s.outside
+            },
+            ..s
+        },
+        Settings {
+            outside: Medium {
+                attenuation: Attenuation::Glassner(Rgb::new(1.0, -1.0, 1.0)),
+                ..s.outside
+            },
+            ..s
+        },
+    ];
+    for (i, b) in bad.iter().enumerate() {
+        let problem = b.validate().unwrap_err().problem();
+        assert_eq!(
+            Tracer::new(*b).unwrap_err(),
+            TraceError::InvalidSettings(problem),
+            "settings case {i}"
+        );
+        assert_eq!(
+            Tracer::phong(*b).unwrap_err(),
+            TraceError::InvalidSettings(problem),
+            "settings case {i}"
+        );
+        for shader in [0, 1] {
+            let c = c_settings(b, shader);
+            assert_eq!(rust_settings(&c), Err(problem));
+            let (st, err, _) = new_tracer(Some(&c));
+            assert_eq!(
+                (st, err),
+                (
+                    hall_status::InvalidArgument,
+                    error(hall_status::InvalidArgument, Some(problem))
+                ),
+                "settings case {i}: {b:?}"
+            );
+        }
+    }
+    // Values only C can hold.
+    let d = hall_settings_default();
+    for (c, p) in [
+        (hall_settings { size: 1, ..d }, Problem::StructSize),
+        (
+            hall_settings {
+                size: d.size + 4,
+                ..d
+            },
+            Problem::StructSize,
+        ),
+        (hall_settings { offset: 2, ..d }, Problem::SettingsValue),
+        (hall_settings { bottom: 3, ..d }, Problem::SettingsValue),
+        (hall_settings { shader: 2, ..d }, Problem::SettingsValue),
+        (
+            hall_settings {
+                shader: u32::MAX,
+                ..d
+            },
+            Problem::SettingsValue,
+        ),
+        (
+            hall_settings {
+                outside_attenuation: hall_attenuation {
+                    kind: 3,
+                    ..d.outside_attenuation
+                },
+                ..d
+            },
+            Problem::SettingsValue,
+        ),
+    ] {
+        let (st, err, _) = new_tracer(Some(&c));
+        assert_eq!(
+            (st, err),
+            (
+                hall_status::InvalidArgument,
+                error(hall_status::InvalidArgument, Some(p))
+            ),
+            "{c:?}"
+        );
+    }
+    // The defaults, three ways: NULL, size 0 (every other field ignored), hall_settings_default.
+    assert_eq!(rust_settings(&d), Ok((Settings::default(), 0)));
+    assert_eq!(
+        c_settings(&Settings::default(), 0),
+        hall_settings {
+            fixed_offset: 0.0,
+            ..d
+        }
+    );
+    let zeroed = hall_settings {
+        size: 0,
+        epsilon: f32::NAN,
+        shader: 9,
+        ..hall_settings::default()
+    };
+    for s in [None, Some(&zeroed), Some(&d)] {
+        let (st, err, t) = new_tracer(s);
+        assert_eq!((st, err), (hall_status::Ok, NO_ERROR));
+        assert!(t.is_some());
+    }
+    // ε = 0 and depth 0 are expressible; depth past the cap is clamped, not rejected.
+    for s in [
+        hall_settings {
+            epsilon: 0.0,
+            max_depth: 0,
+            ..d
+        },
+        hall_settings {
+            max_depth: u32::MAX,
+            ..d
+        },
+    ] {
+        assert_eq!(new_tracer(Some(&s)).0, hall_status::Ok);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Layouts, arguments, versions, conversions.
+
+#[test]
+fn layouts_are_the_headers() {
+    assert_eq!(size_of::<hall_hit>(), 80);
+    assert_eq!(align_of::<hall_hit>(), 4);
+    assert_eq!(size_of::<hall_ray>(), 40);
+    assert_eq!(align_of::<hall_ray>(), 4);
+    assert_eq!(size_of::<hall_trace_result>(), 320);
+    assert_eq!(align_of::<hall_trace_result>(), 8);
+    assert_eq!(size_of::<hall_error>(), 24);
+    assert_eq!(align_of::<hall_error>(), 8);
+    assert_eq!(size_of::<hall_settings>(), 52);
+    assert_eq!(size_of::<hall_terms>(), 84);
+    assert_eq!(size_of::<hall_counters>(), 80);
+    // Field by field, so that no padding hides in them (the byte comparisons above rely on it).
+    let hit = [
+        offset_of!(hall_hit, t),
+        offset_of!(hall_hit, point),
+        offset_of!(hall_hit, geometric_normal),
+        offset_of!(hall_hit, shading_normal),
+        offset_of!(hall_hit, material),
+        offset_of!(hall_hit, error),
+        offset_of!(hall_hit, flags),
+        offset_of!(hall_hit, diffuse),
+        offset_of!(hall_hit, reserved),
+    ];
+    assert_eq!(hit, [0, 4, 16, 28, 40, 44, 48, 52, 64]);
+    let ray = [
+        offset_of!(hall_ray, origin),
+        offset_of!(hall_ray, direction),
+        offset_of!(hall_ray, t_max),
+        offset_of!(hall_ray, kind),
+        offset_of!(hall_ray, depth),
+        offset_of!(hall_ray, primary),
+    ];
+    assert_eq!(ray, [0, 12, 24, 28, 32, 36]);
+    let err = [
+        offset_of!(hall_error, status),
+        offset_of!(hall_error, detail),
+        offset_of!(hall_error, ray_kind),
+        offset_of!(hall_error, depth),
+        offset_of!(hall_error, index),
+    ];
+    assert_eq!(err, [0, 4, 8, 12, 16]);
+    let res = [
+        offset_of!(hall_trace_result, color),
+        offset_of!(hall_trace_result, terms),
+        offset_of!(hall_trace_result, first_hit),
+        offset_of!(hall_trace_result, background),
+        offset_of!(hall_trace_result, counters),
+        offset_of!(hall_trace_result, first_distance),
+        offset_of!(hall_trace_result, first_normal),
+        offset_of!(hall_trace_result, first_material),
+        offset_of!(hall_trace_result, status),
+        offset_of!(hall_trace_result, detail),
+        offset_of!(hall_trace_result, ray_kind),
+        offset_of!(hall_trace_result, depth),
+        offset_of!(hall_trace_result, reserved),
+    ];
+    assert_eq!(
+        res,
+        [0, 12, 96, 180, 192, 272, 276, 288, 292, 296, 300, 304, 308]
+    );
+    assert_eq!(
+        (
+            offset_of!(hall_counters, cut_by_budget),
+            offset_of!(hall_counters, cut_weight),
+            offset_of!(hall_counters, deepest),
+            offset_of!(hall_counters, reserved)
+        ),
+        (56, 64, 72, 76)
+    );
+    assert_eq!(hall_hit_flag::Diffuse as u32, 1);
+    for k in [
+        RayKind::Primary,
+        RayKind::Reflection,
+        RayKind::Transmission,
+        RayKind::Shadow,
+    ] {
+        assert_eq!(ray_kind(k as u32), Some(k));
+    }
+}
+
+#[test]
+fn null_arguments_give_null_argument_and_write_nothing() {
+    let ct = new_tracer(None).2.unwrap();
+    let d = desc(
+        ptr::null_mut(),
+        Some(miss),
+        None,
+        None,
+        &[],
+        &[],
+        hall_rgb::default(),
+        hall_rgb::default(),
+    );
+    let cs = new_scene(&d).2.unwrap();
+    let ray = primary(Vec3::ZERO, Vec3::Z);
+    let sentinel = hall_trace_result {
+        reserved: [0xABAB_ABAB; 3],
+        color: hall_rgb {
+            r: 2.0,
+            g: 2.0,
+            b: 2.0,
+        },
+        ..hall_trace_result::default()
+    };
+    let mut out = sentinel;
+    let (t, s) = (ct.0 as *const hall_tracer, cs.0 as *const hall_scene);
+    let null_err = error(hall_status::NullArgument, None);
+    // SAFETY: every pointer is NULL or valid for the call; NULLs are reported.
+    unsafe {
+        let mut err = JUNK_ERROR;
+        let mut tracer = NonNull::<hall_tracer>::dangling().as_ptr();
+        assert_eq!(
+            hall_tracer_new(ptr::null(), ptr::null_mut(), &mut err),
+            hall_status::NullArgument
+        );
+        assert_eq!(err, null_err);
+        assert_eq!(
+            hall_tracer_new(ptr::null(), &mut tracer, ptr::null_mut()),
+            hall_status::Ok
+        );
+        hall_tracer_free(tracer);
+        hall_tracer_free(ptr::null_mut());
+        let mut scene = NonNull::<hall_scene>::dangling().as_ptr();
+        err = JUNK_ERROR;
+        assert_eq!(
+            hall_scene_new(ptr::null(), &mut scene, &mut err),
+            hall_status::NullArgument
+        );
+        assert_eq!(err, null_err);
+        assert_eq!(scene, NonNull::dangling().as_ptr());
+        assert_eq!(
+            hall_scene_new(&d, ptr::null_mut(), ptr::null_mut()),
+            hall_status::NullArgument
+        );
+        hall_scene_free(ptr::null_mut());
+        assert_eq!(hall_scene_bytes(ptr::null()), 0);
+
+        for (tr, sc, r, o) in [
+            (
+                ptr::null(),
+                s,
+                &ray as *const hall_ray,
+                &mut out as *mut hall_trace_result,
+            ),
+            (t, ptr::null(), &ray, &mut out),
+            (t, s, ptr::null(), &mut out),
+            (t, s, &ray, ptr::null_mut()),
+        ] {
+            err = JUNK_ERROR;
+            assert_eq!(
+                hall_trace(tr, sc, r, o, &mut err),
+                hall_status::NullArgument
+            );
+            assert_eq!(err, null_err);
+        }
+        assert!(bytes(&out) == bytes(&sentinel));
+        let mut results = [sentinel; 2];
+        let mut colors = [hall_rgb::default(); 2];
+        for (tr, sc, r, o) in [
+            (
+                ptr::null(),
+                s,
+                &ray as *const hall_ray,
+                results.as_mut_ptr(),
+            ),
+            (t, ptr::null(), &ray, results.as_mut_ptr()),
+            (t, s, ptr::null(), results.as_mut_ptr()),
+            (t, s, &ray, ptr::null_mut()),
+        ] {
+            err = JUNK_ERROR;
+            assert_eq!(
+                hall_trace_batch(tr, sc, r, 1, o, &mut err),
+                hall_status::NullArgument
+            );
+            assert_eq!(err, null_err);
+            err = JUNK_ERROR;
+            let c = if o.is_null() {
+                ptr::null_mut()
+            } else {
+                colors.as_mut_ptr()
+            };
+            assert_eq!(
+                hall_trace_colors(tr, sc, r, 1, c, ptr::null_mut(), &mut err),
+                hall_status::NullArgument
+            );
+            assert_eq!(err, null_err);
+        }
+        // Counts that do not fit are rejected before anything is written.
+        let rays = [ray, ray];
+        err = JUNK_ERROR;
+        assert_eq!(
+            hall_trace_batch(
+                t,
+                s,
+                rays.as_ptr(),
+                usize::MAX,
+                results.as_mut_ptr(),
+                &mut err
+            ),
+            hall_status::InvalidArgument
+        );
+        assert_eq!(err.status, hall_status::InvalidArgument);
+        assert_eq!(
+            hall_trace_colors(
+                t,
+                s,
+                rays.as_ptr(),
+                usize::MAX / 4,
+                colors.as_mut_ptr(),
+                ptr::null_mut(),
+                ptr::null_mut()
+            ),
+            hall_status::InvalidArgument
+        );
+        assert!(results.iter().all(|r| bytes(r) == bytes(&sentinel)));
+        assert!(colors.iter().all(|c| *c == hall_rgb::default()));
+        // A misaligned output is rejected, not written.
+        let mut raw = [0u8; 2 * size_of::<hall_trace_result>() + 8];
+        let misaligned = raw.as_mut_ptr().add(1).cast::<hall_trace_result>();
+        assert_eq!(
+            hall_trace_batch(t, s, rays.as_ptr(), 1, misaligned, ptr::null_mut()),
+            hall_status::InvalidArgument
+        );
+        assert!(raw.iter().all(|&b| b == 0));
+        // An empty batch with NULL arrays is fine, and so is a NULL statuses array.
+        err = JUNK_ERROR;
+        assert_eq!(
+            hall_trace_batch(t, s, ptr::null(), 0, ptr::null_mut(), &mut err),
+            hall_status::Ok
+        );
+        assert_eq!(err, NO_ERROR);
+        assert_eq!(
+            hall_trace_colors(
+                t,
+                s,
+                ptr::null(),
+                0,
+                ptr::null_mut(),
+                ptr::null_mut(),
+                ptr::null_mut()
+            ),
+            hall_status::Ok
+        );
+        assert_eq!(
+            hall_trace_colors(
+                t,
+                s,
+                rays.as_ptr(),
+                2,
+                colors.as_mut_ptr(),
+                ptr::null_mut(),
+                ptr::null_mut()
+            ),
+            hall_status::Ok
+        );
+        // And the NULL `error` is allowed everywhere.
+        assert_eq!(
+            hall_trace(t, s, &ray, &mut out, ptr::null_mut()),
+            hall_status::Ok
+        );
+        // Bad rays: the Rust tracer's problem.
+        let tracer = Tracer::new(Settings::default()).unwrap();
+        let empty = Walk(&shapes::default_scene(1.0).0);
+        for (o, dir) in [
+            (Vec3::new(f32::NAN, 0.0, 0.0), Vec3::Z),
+            (Vec3::ZERO, Vec3::ZERO),
+            (Vec3::ZERO, Vec3::new(0.0, f32::INFINITY, 0.0)),
+        ] {
+            let e = tracer.trace(&empty, o, dir).unwrap_err();
+            err = JUNK_ERROR;
+            let mut o2 = sentinel;
+            assert_eq!(
+                hall_trace(t, s, &primary(o, dir), &mut o2, &mut err),
+                hall_status::InvalidArgument
+            );
+            assert_eq!(err, c_error(&e));
+            assert!(bytes(&o2) == bytes(&sentinel));
         }
     }
 }
 
 #[test]
-fn null_arguments_give_null_argument() {
-    let s = hall_settings_default();
-    let ray = hall_ray::default();
-    let mut out = hall_trace_result::default();
-    let host = FakeHost {
-        hit: None,
-        rc: 0,
-        occlusion: None,
-    };
-    let scene = hall_scene {
-        user_data: &host as *const FakeHost as *mut c_void,
-        intersect: None,
-        occlusion: None,
-        background_fn: None,
-        materials: core::ptr::null(),
-        material_count: 0,
-        lights: core::ptr::null(),
-        light_count: 0,
-        ambient: hall_rgb::default(),
-        background: hall_rgb::default(),
-    };
-    // SAFETY: NULLs are allowed and reported.
-    unsafe {
-        assert_eq!(
-            hall_trace(core::ptr::null(), &scene, &ray, &mut out),
-            hall_status::NullArgument
-        );
-        assert_eq!(
-            hall_trace(&s, core::ptr::null(), &ray, &mut out),
-            hall_status::NullArgument
-        );
-        assert_eq!(
-            hall_trace(&s, &scene, core::ptr::null(), &mut out),
-            hall_status::NullArgument
-        );
-        assert_eq!(
-            hall_trace(&s, &scene, &ray, core::ptr::null_mut()),
-            hall_status::NullArgument
-        );
-        // A NULL intersect callback.
-        assert_eq!(
-            hall_trace(&s, &scene, &ray, &mut out),
-            hall_status::NullArgument
-        );
-        // A material table that is NULL with a non-zero count.
-        let bad = hall_scene {
-            intersect: Some(fake_intersect),
-            material_count: 2,
-            ..scene
-        };
-        assert_eq!(
-            hall_trace(&s, &bad, &ray, &mut out),
-            hall_status::NullArgument
-        );
-        assert_eq!(
-            hall_trace_batch(&s, &scene, core::ptr::null(), 1, &mut out),
-            hall_status::NullArgument
-        );
-        // An empty batch with NULL arrays is fine.
-        let ok = hall_scene {
-            intersect: Some(fake_intersect),
-            ..scene
-        };
-        assert_eq!(
-            hall_trace_batch(&s, &ok, core::ptr::null(), 0, core::ptr::null_mut()),
-            hall_status::Ok
-        );
-    }
-    assert_eq!(out, hall_trace_result::default());
+fn scene_bytes_counts_the_prepared_tables() {
+    let m = hall_material::from(&Material::plastic(Rgb::new(0.3, 0.2, 0.1)));
+    let l = hall_light::from(&Light::point(Vec3::Y, Rgb::WHITE));
+    let n = if cfg!(miri) { 20 } else { 1000 };
+    // The arrays outlive the descs that point into them.
+    let (one, table, lights) = ([m], vec![m; n], [l, l]);
+    let small = desc(
+        ptr::null_mut(),
+        Some(miss),
+        None,
+        None,
+        &one,
+        &lights[..1],
+        hall_rgb::default(),
+        hall_rgb::default(),
+    );
+    let large = desc(
+        ptr::null_mut(),
+        Some(miss),
+        None,
+        None,
+        &table,
+        &lights,
+        hall_rgb::default(),
+        hall_rgb::default(),
+    );
+    let (a, b) = (new_scene(&small).2.unwrap(), new_scene(&large).2.unwrap());
+    // SAFETY: live scenes.
+    let (a, b) = unsafe { (hall_scene_bytes(a.0), hall_scene_bytes(b.0)) };
+    assert!(a >= size_of::<Material>() + size_of::<Light>(), "{a}");
+    assert_eq!(b - a, (n - 1) * size_of::<Material>() + size_of::<Light>());
 }
 
 #[test]
@@ -458,43 +3183,58 @@ fn version_is_the_crate_version() {
     // SAFETY: a static NUL-terminated string.
     let v = unsafe { CStr::from_ptr(hall_version()) };
     assert_eq!(v.to_str().unwrap(), env!("CARGO_PKG_VERSION"));
+    assert_eq!(hall_abi_version(), HALL_ABI_VERSION);
+    assert_eq!(HALL_ABI_VERSION, 1);
+    for s in 0..=7 {
+        // SAFETY: as above.
+        let name = unsafe { CStr::from_ptr(hall_status_str(s)) }
+            .to_str()
+            .unwrap();
+        assert_ne!(name, "unknown status", "{s}");
+    }
+    // SAFETY: as above.
+    assert_eq!(
+        unsafe { CStr::from_ptr(hall_status_str(8)) }
+            .to_str()
+            .unwrap(),
+        "unknown status"
+    );
 }
 
 #[test]
 fn lights_convert_to_c_and_back() {
-    use hall::Vec3;
-    use hall::light::Falloff;
     let lights = [
-        hall::Light::point(Vec3::new(1.0, 2.0, 3.0), hall::Rgb::new(0.5, 0.25, 1.0)),
-        hall::Light::Point {
+        Light::point(Vec3::new(1.0, 2.0, 3.0), Rgb::new(0.5, 0.25, 1.0)),
+        Light::Point {
             position: Vec3::new(-4.0, 0.5, 2.0),
-            intensity: hall::Rgb::splat(2.0),
+            intensity: Rgb::splat(2.0),
             falloff: Falloff::InverseSquare,
         },
-        hall::Light::directional(Vec3::new(0.0, 0.6, 0.8), hall::Rgb::WHITE),
+        Light::directional(Vec3::new(0.0, 0.6, 0.8), Rgb::WHITE),
     ];
     for l in lights {
         let c = hall_light::from(&l);
-        let back = hall::Light::try_from(&c).expect("a valid light converts back");
+        let back = Light::try_from(&c).expect("a valid light converts back");
+        assert_eq!(rust_light(&c), Ok(back));
         match (l, back) {
             (
-                hall::Light::Point {
+                Light::Point {
                     position: p,
                     intensity: i,
                     falloff: f,
                 },
-                hall::Light::Point {
+                Light::Point {
                     position: q,
                     intensity: j,
                     falloff: g,
                 },
             ) => assert!(p == q && i == j && f == g, "{l:?} -> {back:?}"),
             (
-                hall::Light::Directional {
+                Light::Directional {
                     direction: d,
                     intensity: i,
                 },
-                hall::Light::Directional {
+                Light::Directional {
                     direction: e,
                     intensity: j,
                 },
@@ -502,4 +3242,114 @@ fn lights_convert_to_c_and_back() {
             _ => panic!("{l:?} changed kind: {back:?}"),
         }
     }
+}
+
+#[test]
+fn materials_convert_to_c_and_back() {
+    let mut all = vec![
+        Material::matte(Rgb::new(0.2, 0.4, 0.6)),
+        Material::plastic(Rgb::new(0.7, 0.1, 0.1)),
+        Material::mirror(),
+        Material::gold(),
+        Material::aluminium(),
+        Material::glass(),
+        Material::water(),
+        Material::diamond(),
+        Material::dielectric(1.4, Attenuation::Glassner(Rgb::new(0.1, 0.2, 0.3))),
+    ];
+    all.extend(shapes::default_scene(1.0).0.materials.as_slice());
+    all.extend(shapes::glass_scene(1.0).0.materials.as_slice());
+    all.push(Material {
+        specular_lobe: SpecularLobe::Phong,
+        transmission_lobe: TransmissionLobe::Phong,
+        fst: Fresnel::SchlickF0(Rgb::splat(0.3)),
+        ..Material::glass()
+    });
+    for m in all {
+        let c = hall_material::from(&m);
+        assert_eq!(Material::try_from(&c), Ok(m));
+        assert_eq!(rust_material(&c), Ok(m));
+    }
+    for p in 0..8 {
+        let mut c = hall_material::default();
+        // SAFETY: writable.
+        assert_eq!(
+            unsafe {
+                hall_material_preset(
+                    p,
+                    hall_rgb {
+                        r: 0.5,
+                        g: 0.5,
+                        b: 0.5,
+                    },
+                    &mut c,
+                )
+            },
+            hall_status::Ok
+        );
+        assert!(rust_material(&c).is_ok(), "preset {p}");
+    }
+}
+
+/// A valid scene (every coefficient finite and non-negative, as `Material::validate` asks)
+/// never traces to a NaN color, through Rust or C: the crate promises that finite input never
+/// produces NaN. Two mirrors facing each other with ksr = 1e20 overflow the path weight to
+/// infinity at the second bounce (1e40 > f32::MAX), and infinity times a zero term is NaN.
+///
+/// KNOWN LIBRARY BUG (src/tracer.rs): this fails today. `Tracer::trace` returns `Ok` with a NaN
+/// color (and `cut_weight` = inf), and `hall_trace` / `hall_trace_batch` report
+/// `HALL_STATUS_OK` with it. The property test `traces_never_panic_and_match_the_rust_tracer`
+/// finds the same now and then through arbitrary callbacks (a huge `ksr` on a dielectric; its
+/// shrunk case is seed `cc 2d30b8537c8e56ed1b66826de8a721f4ebab8d5fdf6626f1ca74b243e4eeb2a6` in
+/// `tests/ffi.proptest-regressions` once proptest has saved it).
+#[test]
+fn huge_valid_coefficients_never_give_nan() {
+    use hall::shapes::{Plane, Shape, Sky, Surface};
+    let mirror = Material {
+        ksr: 1e20,
+        ..Material::mirror()
+    };
+    let scene = ListScene {
+        shapes: vec![
+            Shape::Plane(Plane::infinite(Vec3::ZERO, Vec3::Y, Surface::Uniform(0))),
+            Shape::Plane(Plane::infinite(Vec3::Y, -Vec3::Y, Surface::Uniform(0))),
+        ],
+        materials: Materials::new(vec![mirror]).expect("a valid material"),
+        lights: Lights::new(vec![Light::point(Vec3::new(0.0, 0.5, 0.0), Rgb::WHITE)]).unwrap(),
+        ambient: Rgb::splat(0.1),
+        sky: Sky::uniform(Rgb::splat(0.5)),
+    };
+    let (o, d) = (Vec3::new(0.0, 0.5, 0.0), Vec3::new(1.0, -1.0, 0.0));
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let rust = tracer.trace(&scene, o, d);
+    let mats = [hall_material::from(&mirror)];
+    let lights: Vec<hall_light> = scene
+        .lights
+        .as_slice()
+        .iter()
+        .map(hall_light::from)
+        .collect();
+    let host = ListHost {
+        scene: &scene,
+        diffuse: true,
+    };
+    let cs = list_scene(&host, false, &mats, &lights);
+    let ct = new_tracer(None).2.unwrap();
+    let (st, _, out) = trace(&ct, &cs, &primary(o, d), hall_trace_result::default());
+    let mut wrong = Vec::new();
+    if let Ok(t) = rust
+        && !t.color.is_finite()
+    {
+        wrong.push(format!(
+            "Tracer::trace: Ok with color {:?}, counters {:?}",
+            t.color, t.counters
+        ));
+    }
+    if st == hall_status::Ok && !Rgb::from(out.color).is_finite() {
+        wrong.push(format!(
+            "hall_trace: HALL_STATUS_OK with color {:?}",
+            out.color
+        ));
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }

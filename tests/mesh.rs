@@ -39,7 +39,10 @@ fn compare(level: u32) -> (Diff, Diff) {
             let (o, d) = camera.ray((i % W) as f32 + 0.5, (i / W) as f32 + 0.5, W, H);
             analytic
                 .intersect(&hall::trace::Ray::new(o, d))
-                .is_some_and(|h| h.material.transmits())
+                .is_some_and(|h| {
+                    let m = analytic.materials.get(h.material);
+                    m.expect("a material of the table").transmits()
+                })
         })
         .map(|i| i as usize)
         .collect();
@@ -104,7 +107,7 @@ fn teapot_data_has_32_patches_over_306_points() {
         4,
         1.0,
         Vec3::ZERO,
-        support::mesh::MeshSurface::Uniform(hall::Material::gold()),
+        support::mesh::MeshSurface::Uniform(support::scene::GOLD),
     );
     assert!(m.normals.contains(&Vec3::ZERO));
     // Body normals point outward (away from the axis).
@@ -142,4 +145,32 @@ fn the_mesh_host_renders_the_same_frame_on_several_threads() {
     assert_eq!(bits(&one), bits(&many));
     assert_eq!(one.counters, many.counters);
     assert!(one.counters.rays() > 64 * 48, "the frame traced something");
+}
+
+#[test]
+fn the_showcase_material_table_is_the_one_the_embree_host_mirrors() {
+    // examples/embree/host.cpp builds this table in this order: gold, glass, floor.
+    use support::scene::{FLOOR, FLOOR_COLORS, GLASS, GOLD, showcase_materials, vase_glass};
+    let table = showcase_materials();
+    assert_eq!(table.len(), 3);
+    assert_eq!(table.get(GOLD), Some(&hall::Material::gold()));
+    assert_eq!(table.get(GLASS), Some(&vase_glass()));
+    let floor = *table.get(FLOOR).unwrap();
+    // Each square is the matte material of its color, as when the floor was two materials.
+    for c in [FLOOR_COLORS.0, FLOOR_COLORS.1] {
+        assert_eq!(hall::Material { fdr: c, ..floor }, hall::Material::matte(c));
+    }
+    assert_eq!(FLOOR_COLORS.0, hall::Rgb::new(0.72, 0.1, 0.07));
+    assert_eq!(FLOOR_COLORS.1, hall::Rgb::new(0.8, 0.76, 0.66));
+    assert!(vase_glass().transmits());
+    // The meshes name them: teapot, vase, floor (a checkerboard of the two colors).
+    let meshes = support::scene::showcase_meshes();
+    let surfaces: Vec<_> = meshes.iter().map(|m| m.surface).collect();
+    assert_eq!(surfaces[0], support::mesh::MeshSurface::Uniform(GOLD));
+    assert_eq!(surfaces[1], support::mesh::MeshSurface::Uniform(GLASS));
+    assert!(matches!(
+        surfaces[2],
+        support::mesh::MeshSurface::Checker { material: FLOOR, a, b, .. }
+            if (a, b) == FLOOR_COLORS
+    ));
 }

@@ -5,7 +5,9 @@ use hall::attenuation::Attenuation;
 use hall::record::{Outcome, RayTree};
 use hall::shapes::{self, Camera, ListScene, Plane, Shape, Sky, Sphere, Surface};
 use hall::trace::{MAX_DEPTH_CAP, RayKind};
-use hall::{Fresnel, Light, Material, Offset, Rgb, Settings, Tracer, Vec3};
+use hall::{
+    Fresnel, Light, Lights, Material, Materials, Offset, Problem, Rgb, Settings, Tracer, Vec3,
+};
 use rayon::prelude::*;
 
 const W: u32 = 120;
@@ -35,10 +37,13 @@ fn mismatch(a: &[[u8; 3]], b: &[[u8; 3]], tol: u8) -> f64 {
 fn scaled_scene(scale: f32) -> (ListScene, Camera) {
     let (mut scene, cam) = shapes::default_scene(scale);
     // Attenuation off (T^D is not scale invariant unless T is rescaled) and no falloff.
-    scene.map_materials(|m| {
-        m.tt = Attenuation::None;
-        m.tr = Attenuation::None;
-    });
+    scene
+        .map_materials(|m| Material {
+            tt: Attenuation::None,
+            tr: Attenuation::None,
+            ..*m
+        })
+        .unwrap();
     (scene, cam)
 }
 
@@ -88,10 +93,13 @@ impl hall::Scene for NoErrorBounds<'_> {
     fn intersect(&self, ray: &hall::Ray) -> Option<hall::Hit> {
         self.0.intersect(ray).map(|h| hall::Hit { error: 0.0, ..h })
     }
-    fn occlusion(&self, ray: &hall::Ray, offset: Offset) -> Rgb {
+    fn occlusion(&self, ray: &hall::Ray, offset: Offset) -> Result<Rgb, Problem> {
         self.0.occlusion(ray, offset)
     }
-    fn lights(&self) -> &[Light] {
+    fn materials(&self) -> &Materials {
+        self.0.materials()
+    }
+    fn lights(&self) -> &Lights {
         self.0.lights()
     }
     fn ambient(&self) -> Rgb {
@@ -113,43 +121,37 @@ fn render_dyn(tracer: &Tracer, scene: &dyn hall::Scene, cam: &Camera) -> Vec<[u8
         .collect()
 }
 
-/// What happens at 1e-3 and below. With the hit's error bound (the example shapes report one)
-/// the offset scales with the scene down to 1e-5 and beyond. Wächter & Binder alone (a host
-/// that reports no bound) switches to an absolute offset of 1/65536 for coordinates under 1/32,
-/// which at these scales is a large fraction of the scene: measured here, stated in the docs.
+/// The default scene at every scale from 1e-5 to 1e4, with the shapes' error bounds and with
+/// none (the tracer then derives a bound from the ray, `hall::scene::derived_error`): the same
+/// picture, within 1/255 on 99.9 % of the pixels. Before the derived bound, a host without
+/// bounds got Wächter & Binder's ulp offset, whose absolute fallback of 1/65536 under 1/32
+/// failed from 1e-3 down (the test this one replaces asserted more than 0.5 % of pixels off at
+/// 1e-3).
 #[test]
-fn offsets_below_scale_1e_2_are_measured() {
+fn offsets_hold_at_every_scale_with_or_without_host_error_bounds() {
     let robust = Tracer::new(Settings::default()).unwrap();
     let (s1, c1) = scaled_scene(1.0);
     let base = render(&robust, &s1, &c1, W, H);
-    let (mut bounds, mut wb) = (Vec::new(), Vec::new());
-    for scale in [1e-1f32, 1e-2, 1e-3, 1e-4, 1e-5] {
+    for scale in [1e-5f32, 1e-4, 1e-3, 1e-2, 1e-1, 1e1, 1e2, 1e3, 1e4] {
         let (s, c) = scaled_scene(scale);
         let with = mismatch(&base, &render_dyn(&robust, &s, &c), 1);
         let without = mismatch(&base, &render_dyn(&robust, &NoErrorBounds(&s), &c), 1);
         println!(
-            "scale {scale:e}: error-bound offset {:.2} %, Wächter & Binder alone {:.2} % of pixels off by > 1/255",
+            "scale {scale:e}: host bounds {:.3} %, derived bounds {:.3} % of pixels off by > 1/255",
             100.0 * with,
             100.0 * without
         );
-        bounds.push(with);
-        wb.push(without);
-    }
-    for (i, b) in bounds.iter().enumerate() {
         assert!(
-            *b <= 0.001,
-            "error-bound offset at step {i}: {:.3} %",
-            100.0 * b
+            with <= 0.001,
+            "host bounds at {scale:e}: {:.3} %",
+            100.0 * with
+        );
+        assert!(
+            without <= 0.001,
+            "derived bounds at {scale:e}: {:.3} %",
+            100.0 * without
         );
     }
-    // Wächter & Binder holds at 1e-1 and degrades below its design range, more as scale shrinks.
-    assert!(wb[0] <= 0.001, "W&B at 1e-1: {:.3} %", 100.0 * wb[0]);
-    assert!(
-        wb[2] > 0.005,
-        "W&B at 1e-3 should show its fallback: {:.3} %",
-        100.0 * wb[2]
-    );
-    assert!(wb[4] >= wb[2]);
 }
 
 fn mirror_pair(mirror: Material) -> ListScene {
@@ -158,15 +160,16 @@ fn mirror_pair(mirror: Material) -> ListScene {
             Shape::Plane(Plane::infinite(
                 Vec3::new(0.0, 0.0, -1.0),
                 Vec3::Z,
-                Surface::Uniform(mirror),
+                Surface::Uniform(0),
             )),
             Shape::Plane(Plane::infinite(
                 Vec3::new(0.0, 0.0, 1.0),
                 -Vec3::Z,
-                Surface::Uniform(mirror),
+                Surface::Uniform(0),
             )),
         ],
-        lights: vec![Light::point(Vec3::new(0.0, 0.5, 0.0), Rgb::WHITE)],
+        materials: Materials::new(vec![mirror]).unwrap(),
+        lights: lights(vec![Light::point(Vec3::new(0.0, 0.5, 0.0), Rgb::WHITE)]),
         ambient: Rgb::splat(0.1),
         sky: Sky::uniform(Rgb::splat(0.5)),
     }
@@ -237,9 +240,10 @@ fn glass_plane_gives_exact_counters() {
         shapes: vec![Shape::Plane(Plane::infinite(
             Vec3::ZERO,
             Vec3::Y,
-            Surface::Uniform(Material::glass()),
+            Surface::Uniform(0),
         ))],
-        lights: vec![Light::point(Vec3::new(0.0, 5.0, 0.0), Rgb::WHITE)],
+        materials: Materials::new(vec![Material::glass()]).unwrap(),
+        lights: lights(vec![Light::point(Vec3::new(0.0, 5.0, 0.0), Rgb::WHITE)]),
         ambient: Rgb::BLACK,
         sky: Sky::uniform(Rgb::splat(0.5)),
     };
@@ -301,6 +305,7 @@ fn epsilon_cut_tree_is_smaller_and_within_the_derived_bound() {
     // most depth + 1 levels, ending in the sky: L_max = (depth + 1) L_local + sky_max.
     let l_local: f32 = scene
         .lights
+        .as_slice()
         .iter()
         .map(|l| l.intensity().max_channel())
         .sum::<f32>()
@@ -355,16 +360,22 @@ fn work_follows_need() {
     let c = count(&scene);
     assert!(c.transmission > 0 && c.reflection > 0);
     // Opaque scene: no transmitted ray.
-    scene.map_materials(|m| {
-        if m.transmits() {
-            *m = Material::plastic(Rgb::new(0.5, 0.5, 0.5));
-        }
-    });
+    scene
+        .map_materials(|m| {
+            if m.transmits() {
+                Material::plastic(Rgb::new(0.5, 0.5, 0.5))
+            } else {
+                *m
+            }
+        })
+        .unwrap();
     let c = count(&scene);
     assert_eq!(c.transmission, 0);
     assert!(c.reflection > 0);
     // Only kdr non-zero: no secondary ray at all.
-    scene.map_materials(|m| *m = Material::matte(m.fdr.max_channel().max(0.2) * Rgb::WHITE));
+    scene
+        .map_materials(|m| Material::matte(m.fdr.max_channel().max(0.2) * Rgb::WHITE))
+        .unwrap();
     let c = count(&scene);
     assert_eq!((c.reflection, c.transmission), (0, 0));
     assert!(c.shadow > 0);
@@ -420,12 +431,17 @@ fn parallel_render_is_bit_identical_to_one_thread() {
     assert_eq!(bits(&serial), bits(&parallel));
 }
 
-fn glass_sphere(center: Vec3, radius: f32, m: Material) -> Shape {
+/// A sphere of material `m` (an index into its scene's table).
+fn glass_sphere(center: Vec3, radius: f32, m: u32) -> Shape {
     Shape::Sphere(Sphere {
         center,
         radius,
         surface: Surface::Uniform(m),
     })
+}
+
+fn lights(list: Vec<Light>) -> Lights {
+    Lights::new(list).unwrap()
 }
 
 #[test]
@@ -435,8 +451,9 @@ fn ray_starting_inside_glass_exits_with_indices_swapped() {
         ..Material::glass()
     };
     let scene = ListScene {
-        shapes: vec![glass_sphere(Vec3::ZERO, 1.0, glass)],
-        lights: vec![],
+        shapes: vec![glass_sphere(Vec3::ZERO, 1.0, 0)],
+        materials: Materials::new(vec![glass]).unwrap(),
+        lights: Lights::default(),
         ambient: Rgb::BLACK,
         sky: Sky::uniform(Rgb::WHITE),
     };
@@ -499,10 +516,11 @@ fn nested_dielectrics_use_the_surrounding_medium() {
     };
     let scene = ListScene {
         shapes: vec![
-            glass_sphere(Vec3::ZERO, 2.0, water),
-            glass_sphere(Vec3::ZERO, 1.0, glass),
+            glass_sphere(Vec3::ZERO, 2.0, 0),
+            glass_sphere(Vec3::ZERO, 1.0, 1),
         ],
-        lights: vec![],
+        materials: Materials::new(vec![water, glass]).unwrap(),
+        lights: Lights::default(),
         ambient: Rgb::BLACK,
         sky: Sky::uniform(Rgb::WHITE),
     };
@@ -571,9 +589,10 @@ fn deeply_nested_media_are_all_tracked() {
     let shells = 12;
     let scene = |count: usize| ListScene {
         shapes: (0..count)
-            .map(|k| glass_sphere(Vec3::ZERO, 2.0 - 0.15 * k as f32, clear))
+            .map(|k| glass_sphere(Vec3::ZERO, 2.0 - 0.15 * k as f32, 0))
             .collect(),
-        lights: vec![],
+        materials: Materials::new(vec![clear]).unwrap(),
+        lights: Lights::default(),
         ambient: Rgb::BLACK,
         sky: Sky::uniform(Rgb::WHITE),
     };
@@ -663,6 +682,7 @@ fn color_only_traces_are_the_full_traces_bit_for_bit() {
             let t = tracer.trace(&scene, o, d).unwrap();
             let c = tracer.trace_color(&scene, o, d).unwrap();
             assert_eq!((bits(t.color), t.counters), (bits(c.color), c.counters));
+            assert_eq!(t.first, c.first, "{name}: the same first hit");
         }
     }
     // Bad rays are rejected the same way.
@@ -673,5 +693,9 @@ fn color_only_traces_are_the_full_traces_bit_for_bit() {
             .trace_color(&scene, Vec3::ZERO, Vec3::ZERO)
             .unwrap_err(),
         tracer.trace(&scene, Vec3::ZERO, Vec3::ZERO).unwrap_err()
+    );
+    assert_eq!(
+        tracer.trace(&scene, Vec3::ZERO, Vec3::ZERO).unwrap_err(),
+        hall::TraceError::InvalidRay(Problem::RayDirection)
     );
 }

@@ -2,17 +2,23 @@
 //
 // Renders the scene of examples/mesh.rs (built in code from examples/data/teapot.txt, with the
 // same f32 operations as examples/support/scene.rs): Newell's teapot in gold (conductor
-// Fresnel), a lathed glass vase with a thick base, a checkerboard floor, two colored lights,
-// ambient light and a sky. Closest hits come from rtcIntersect1; shadow rays from rtcOccluded1
-// with an occlusion filter on transmissive geometry that multiplies each crossing's filter and
-// rejects the hit, so traversal goes on through glass, while opaque geometry has no filter and
-// ends the query at its first hit. Degenerate triangles and zero normals are handed to hall as
-// they are: hall_trace_batch gives that ray HALL_STATUS_INVALID_HIT and black, counted below.
+// Fresnel), a lathed glass vase with a thick base, a checkerboard floor (one matte material,
+// each square's color passed per hit as hall's diffuse override), two colored lights, ambient
+// light and a sky. Closest hits come from rtcIntersect1; shadow rays from rtcOccluded1 with an
+// occlusion filter on transmissive geometry that multiplies each crossing's filter and rejects
+// the hit, so traversal goes on through glass, while opaque geometry has no filter and ends the
+// query at its first hit. Degenerate triangles and zero normals are handed to hall as they are:
+// hall_trace_colors gives that ray HALL_STATUS_INVALID_HIT and black, counted below.
+//
+// hall's C ABI 1: one tracer (validated settings) and one scene (callbacks, material table,
+// lights, environment: validated and copied once) serve every row; the host needs only colors,
+// so it traces with hall_trace_colors and counts the rays it is asked to cast by `ray->kind`.
 //
 // Build (see README.md, "Using hall with Embree"):
 //   cargo rustc --lib --features capi --crate-type staticlib --crate-type cdylib
+//       --target-dir target/capi
 //   c++ -std=c++17 -O2 -Wall -Wextra -Werror -Iinclude examples/embree/host.cpp
-//       target/debug/libhall.a -lembree3 -lpthread -ldl -lm -o embree_host
+//       target/capi/debug/libhall.a -lembree3 -lpthread -ldl -lm -o embree_host
 // Run: embree_host examples/data/teapot.txt out.ppm [WIDTH HEIGHT SAMPLES]
 
 #include <embree3/rtcore.h>
@@ -25,6 +31,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -57,7 +64,7 @@ struct Mesh {
   std::vector<V3> positions, normals;
   std::vector<uint32_t> triangles;  // 3 per triangle
   uint32_t material = 0;            // index into the material table
-  bool checker = false;             // floor: material or material + 1 by square
+  bool checker = false;             // floor: the material with each square's diffuse color
   bool transmissive = false;
 };
 
@@ -261,12 +268,25 @@ SurfacePoint surface_point(const V3 p[3], const V3 n[3], V3 o, V3 d) {
 struct Host {
   RTCScene scene = nullptr;
   std::vector<Mesh> meshes;  // indexed by Embree geomID (attached in order)
+  // The table given to hall_scene_new (hall keeps its own validated copy); the occlusion filter
+  // reads it for hall_shadow_filter.
   std::vector<hall_material> materials;
   std::vector<hall_light> lights;
+  hall_rgb checker[2] = {{0.72f, 0.1f, 0.07f}, {0.8f, 0.76f, 0.66f}};  // floor squares, even/odd
   hall_rgb sky_horizon{0.55f, 0.65f, 0.8f}, sky_zenith{0.12f, 0.25f, 0.6f},
       sky_ground{0.45f, 0.53f, 0.66f};
   Steady::duration in_intersect{}, in_occlusion{};
+  uint64_t cast[4] = {0, 0, 0, 0};  // rays cast into Embree, by hall_ray_kind
 };
+
+const char* kind_str(uint32_t kind) {
+  static const char* const names[4] = {"primary", "reflection", "transmission", "shadow"};
+  return kind < 4 ? names[kind] : "unknown";
+}
+
+void count(Host* h, const hall_ray* ray) {
+  if (ray->kind < 4) h->cast[ray->kind]++;
+}
 
 uint32_t checker_index(V3 p) {
   // MeshSurface::Checker with origin 0, axes x and z, size 1.
@@ -287,6 +307,7 @@ void tri(const Mesh& m, unsigned prim, V3 p[3], V3 n[3]) {
 int32_t intersect_cb(void* user, const hall_ray* ray, hall_hit* hit) {
   Host* h = static_cast<Host*>(user);
   Steady::time_point start = Steady::now();
+  count(h, ray);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh{};
@@ -298,6 +319,9 @@ int32_t intersect_cb(void* user, const hall_ray* ray, hall_hit* hit) {
   rh.ray.dir_z = ray->direction.z;
   rh.ray.tnear = 0.0f;
   rh.ray.tfar = ray->t_max;
+  // Every geometry is visible to every ray. A host could map ray->kind to an Embree ray mask
+  // here (with rtcSetGeometryMask, in an Embree built with ray masks), e.g. geometry that
+  // casts no shadow, or is seen only by primary rays.
   rh.ray.mask = 0xFFFFFFFFu;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -313,8 +337,14 @@ int32_t intersect_cb(void* user, const hall_ray* ray, hall_hit* hit) {
     // Raw vectors: hall normalizes them, and rejects a zero one (its unusable-hit policy).
     hit->geometric_normal = hv(s.ng);
     hit->shading_normal = hv(s.ns);
-    hit->material = m.material + (m.checker ? checker_index(s.point) : 0);
+    hit->material = m.material;
     hit->error = s.error;
+    if (m.checker) {
+      // The square's color replaces the material's fdr at this hit (hall zeroed *hit, so the
+      // other hits carry no flags).
+      hit->flags = HALL_HIT_FLAG_DIFFUSE;
+      hit->diffuse = h->checker[checker_index(s.point)];
+    }
     rc = 1;
   }
   h->in_intersect += Steady::now() - start;
@@ -357,7 +387,7 @@ void transmissive_filter(const RTCFilterFunctionNArguments* args) {
   float cos = dot(u, d);
   bool entering = cos < 0.0f;
   hall_rgb f;
-  if (hall_shadow_filter(&mat, cos, entering, &f) != HALL_STATUS_OK) {
+  if (hall_shadow_filter(&mat, cos, entering ? 1u : 0u, &f) != HALL_STATUS_OK) {
     sc->failed = true;
     return;
   }
@@ -377,6 +407,7 @@ void transmissive_filter(const RTCFilterFunctionNArguments* args) {
 int32_t occlusion_cb(void* user, const hall_ray* ray, hall_rgb* transmittance) {
   Host* h = static_cast<Host*>(user);
   Steady::time_point start = Steady::now();
+  count(h, ray);
   ShadowContext sc;
   rtcInitIntersectContext(&sc.ctx);
   sc.host = h;
@@ -465,6 +496,30 @@ V3 camera_dir(const Camera& c, float x, float y, uint32_t w, uint32_t h) {
   return normalize(c.forward + c.right * sx + c.up * sy);
 }
 
+// Reports a failed preparation (hall_tracer_new, hall_scene_new): the status, which check
+// failed, and the offending table entry when there is one.
+void report_setup(const char* what, hall_status st, const hall_error& e) {
+  std::fprintf(stderr, "embree host: %s: %s (%s)", what, hall_status_str(st),
+               hall_detail_str(e.detail));
+  if (e.index != UINT64_MAX) {
+    std::fprintf(stderr, ", entry %llu", static_cast<unsigned long long>(e.index));
+  }
+  std::fprintf(stderr, "\n");
+}
+
+// Describes a failed ray of a row batch: `status` is that ray's own status (from the statuses
+// array); `e` is the batch's error, which describes the first failed ray, `e.index` (a batch
+// index, here px * spp + sample): its check, and the kind and depth of the ray in its tree
+// whose answer failed.
+std::string describe_ray(hall_status status, const hall_error& e, uint32_t py, uint32_t spp) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s (%s) at the %s ray of depth %u, pixel (%llu, %u) sample %llu",
+                hall_status_str(status), hall_detail_str(e.detail), kind_str(e.ray_kind), e.depth,
+                static_cast<unsigned long long>(e.index / spp), py,
+                static_cast<unsigned long long>(e.index % spp));
+  return buf;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -489,16 +544,23 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  if (hall_abi_version() != HALL_ABI_VERSION) {
+    std::fprintf(stderr, "embree host: built for hall's C ABI %u, linked with hall %s (ABI %u)\n",
+                 HALL_ABI_VERSION, hall_version(), hall_abi_version());
+    return 1;
+  }
+
   Steady::time_point build_start = Steady::now();
   Host host;
-  // The material table: gold, glass, floor squares (even, odd). As scene.rs.
+  // The material table: gold, glass, floor. As scene.rs; the floor's entry is the matte of its
+  // even squares, and every floor hit overrides its fdr with its square's color, so each square
+  // shades exactly as the matte preset of its color.
   host.materials.push_back(preset(HALL_PRESET_GOLD, {0, 0, 0}));
   hall_material glass = preset(HALL_PRESET_GLASS, {0, 0, 0});
   glass.tt.kind = HALL_ATTENUATION_KIND_EXPONENTIAL;
   glass.tt.value = {0.55f, 0.82f, 0.72f};
   host.materials.push_back(glass);
-  host.materials.push_back(preset(HALL_PRESET_MATTE, {0.72f, 0.1f, 0.07f}));
-  host.materials.push_back(preset(HALL_PRESET_MATTE, {0.8f, 0.76f, 0.66f}));
+  host.materials.push_back(preset(HALL_PRESET_MATTE, host.checker[0]));
   host.lights.push_back({HALL_LIGHT_KIND_POINT, {-5.0f, 8.0f, 6.0f}, {0.85f, 0.66f, 0.45f},
                          HALL_FALLOFF_NONE});
   host.lights.push_back({HALL_LIGHT_KIND_POINT, {6.0f, 5.0f, 2.0f}, {0.25f, 0.35f, 0.6f},
@@ -542,27 +604,49 @@ int main(int argc, char** argv) {
               secs(Steady::now() - build_start));
 
   Camera cam = look_at(V3{0.0f, 2.6f, 7.2f}, V3{0.1f, 0.8f, 0.0f}, V3{0.0f, 1.0f, 0.0f}, 38.0f);
+  // The tracer and the scene, prepared (and validated) once for the whole frame.
+  hall_error err{};
   hall_settings settings = hall_settings_default();
-  hall_scene scene{};
-  scene.user_data = &host;
-  scene.intersect = intersect_cb;
-  scene.occlusion = occlusion_cb;
-  scene.background_fn = background_cb;
-  scene.materials = host.materials.data();
-  scene.material_count = host.materials.size();
-  scene.lights = host.lights.data();
-  scene.light_count = host.lights.size();
-  scene.ambient = {0.07f, 0.07f, 0.09f};
-  scene.background = {0, 0, 0};
+  hall_tracer* tracer_raw = nullptr;
+  hall_status st = hall_tracer_new(&settings, &tracer_raw, &err);
+  if (st != HALL_STATUS_OK) {
+    report_setup("hall_tracer_new", st, err);
+    return 1;
+  }
+  std::unique_ptr<hall_tracer, decltype(&hall_tracer_free)> tracer(tracer_raw, hall_tracer_free);
+  hall_scene_desc desc{};
+  desc.size = sizeof(hall_scene_desc);
+  desc.reserved = 0;
+  desc.user_data = &host;
+  desc.intersect = intersect_cb;
+  desc.occlusion = occlusion_cb;
+  desc.background_fn = background_cb;
+  desc.materials = host.materials.data();
+  desc.material_count = host.materials.size();
+  desc.lights = host.lights.data();
+  desc.light_count = host.lights.size();
+  desc.ambient = {0.07f, 0.07f, 0.09f};
+  desc.background = {0, 0, 0};
+  hall_scene* scene_raw = nullptr;
+  st = hall_scene_new(&desc, &scene_raw, &err);
+  if (st != HALL_STATUS_OK) {
+    report_setup("hall_scene_new", st, err);
+    return 1;
+  }
+  std::unique_ptr<hall_scene, decltype(&hall_scene_free)> scene(scene_raw, hall_scene_free);
 
   // hall::shapes::grid_side and render_pixel: n × n stratified samples at cell centres.
   uint32_t n = std::max<uint32_t>(1, static_cast<uint32_t>(std::lround(std::sqrt(static_cast<float>(samples)))));
-  float inv = 1.0f / static_cast<float>(n * n);
-  std::vector<hall_ray> rays(static_cast<size_t>(width) * n * n);
-  std::vector<hall_trace_result> results(rays.size());
+  uint32_t spp = n * n;
+  float inv = 1.0f / static_cast<float>(spp);
+  // One batch per row: batch index px * spp + sample, which is also `ray->primary` in the
+  // callbacks and `hall_error.index` of a failed ray.
+  std::vector<hall_ray> rays(static_cast<size_t>(width) * spp);
+  std::vector<hall_rgb> colors(rays.size());
+  std::vector<hall_status> statuses(rays.size());
   std::vector<uint8_t> image(static_cast<size_t>(width) * height * 3);
-  hall_counters total{};
-  uint64_t invalid_hit = 0, other_failures = 0;
+  uint64_t invalid_hit = 0;
+  std::string first_invalid;
   Steady::time_point start = Steady::now();
   for (uint32_t py = 0; py < height; py++) {
     size_t r = 0;
@@ -571,60 +655,76 @@ int main(int argc, char** argv) {
         for (uint32_t i = 0; i < n; i++) {
           float x = static_cast<float>(px) + (static_cast<float>(i) + 0.5f) / static_cast<float>(n);
           float y = static_cast<float>(py) + (static_cast<float>(j) + 0.5f) / static_cast<float>(n);
-          rays[r++] = {hv(cam.eye), hv(camera_dir(cam, x, y, width, height)), INFINITY};
+          hall_ray& ray = rays[r++];
+          ray = hall_ray{};  // only origin and direction are read for a primary ray
+          ray.origin = hv(cam.eye);
+          ray.direction = hv(camera_dir(cam, x, y, width, height));
+          ray.t_max = INFINITY;
         }
       }
     }
-    hall_status st = hall_trace_batch(&settings, &scene, rays.data(), rays.size(), results.data());
-    if (st != HALL_STATUS_OK && st != HALL_STATUS_INVALID_HIT) {
-      std::fprintf(stderr, "embree host: hall_trace_batch: %s\n", hall_status_str(st));
+    st = hall_trace_colors(tracer.get(), scene.get(), rays.data(), rays.size(), colors.data(),
+                           statuses.data(), &err);
+    if (st != HALL_STATUS_OK && st != HALL_STATUS_RAYS_FAILED) {
+      // The call itself was rejected: nothing was written.
+      std::fprintf(stderr, "embree host: hall_trace_colors: %s (%s)\n", hall_status_str(st),
+                   hall_detail_str(err.detail));
       return 1;
+    }
+    if (st == HALL_STATUS_RAYS_FAILED) {
+      for (size_t i = 0; i < rays.size(); i++) {
+        if (statuses[i] == HALL_STATUS_OK) continue;
+        if (statuses[i] == HALL_STATUS_INVALID_HIT) {
+          // hall's policy: that ray is black. Keep the first one's detail for the summary.
+          invalid_hit++;
+          if (first_invalid.empty() && err.index == i) {
+            first_invalid = describe_ray(statuses[i], err, py, spp);
+          }
+          continue;
+        }
+        // Anything else (a callback that failed: the batch stopped there) ends the render.
+        if (err.index == i) {
+          std::fprintf(stderr, "embree host: hall_trace_colors: %s\n",
+                       describe_ray(statuses[i], err, py, spp).c_str());
+        } else {
+          std::fprintf(stderr, "embree host: hall_trace_colors: %s at pixel (%zu, %u) sample %zu\n",
+                       hall_status_str(statuses[i]), i / spp, py, i % spp);
+        }
+        return 1;
+      }
     }
     for (uint32_t px = 0; px < width; px++) {
       hall_rgb c{0, 0, 0};
-      for (uint32_t s = 0; s < n * n; s++) {
-        const hall_trace_result& t = results[px * n * n + s];
-        if (t.status == HALL_STATUS_INVALID_HIT) {
-          invalid_hit++;
-          continue;  // hall's policy: that ray is black
-        }
-        if (t.status != HALL_STATUS_OK) {
-          other_failures++;
-          continue;
-        }
-        c.r += t.color.r * inv;
-        c.g += t.color.g * inv;
-        c.b += t.color.b * inv;
-        total.primary += t.counters.primary;
-        total.shadow += t.counters.shadow;
-        total.reflection += t.counters.reflection;
-        total.transmission += t.counters.transmission;
+      for (uint32_t s = 0; s < spp; s++) {
+        const hall_rgb& t = colors[px * spp + s];  // black for a failed ray
+        c.r += t.r * inv;
+        c.g += t.g * inv;
+        c.b += t.b * inv;
       }
       hall_rgb_to_srgb8(c, &image[(static_cast<size_t>(py) * width + px) * 3]);
     }
   }
   double elapsed = secs(Steady::now() - start);
-  uint64_t all = total.primary + total.shadow + total.reflection + total.transmission;
+  const uint64_t* k = host.cast;
+  uint64_t all = k[HALL_RAY_KIND_PRIMARY] + k[HALL_RAY_KIND_SHADOW] + k[HALL_RAY_KIND_REFLECTION] +
+                 k[HALL_RAY_KIND_TRANSMISSION];
   double in_scene = secs(host.in_intersect + host.in_occlusion);
   std::printf(
       "embree: %ux%u, %.3f s, %llu rays (%.2f M rays/s): primary %llu, shadow %llu, reflection "
       "%llu, transmission %llu\n",
       width, height, elapsed, static_cast<unsigned long long>(all), all / elapsed / 1e6,
-      static_cast<unsigned long long>(total.primary), static_cast<unsigned long long>(total.shadow),
-      static_cast<unsigned long long>(total.reflection),
-      static_cast<unsigned long long>(total.transmission));
-  std::printf("embree: unusable hits (hall's policy: that sample black): %llu\n",
-              static_cast<unsigned long long>(invalid_hit));
+      static_cast<unsigned long long>(k[HALL_RAY_KIND_PRIMARY]),
+      static_cast<unsigned long long>(k[HALL_RAY_KIND_SHADOW]),
+      static_cast<unsigned long long>(k[HALL_RAY_KIND_REFLECTION]),
+      static_cast<unsigned long long>(k[HALL_RAY_KIND_TRANSMISSION]));
+  std::printf("embree: unusable hits (hall's policy: that sample black): %llu%s%s\n",
+              static_cast<unsigned long long>(invalid_hit),
+              first_invalid.empty() ? "" : "; first: ", first_invalid.c_str());
   std::printf(
       "embree: time in the intersector %.1f %% (closest hit %.1f %%, occlusion %.1f %%), in hall "
       "%.1f %%\n",
       100.0 * in_scene / elapsed, 100.0 * secs(host.in_intersect) / elapsed,
       100.0 * secs(host.in_occlusion) / elapsed, 100.0 * (1.0 - in_scene / elapsed));
-  if (other_failures != 0) {
-    std::fprintf(stderr, "embree host: %llu rays failed\n",
-                 static_cast<unsigned long long>(other_failures));
-    return 1;
-  }
 
   FILE* f = std::fopen(argv[2], "wb");
   if (!f) {
@@ -635,6 +735,8 @@ int main(int argc, char** argv) {
   std::fwrite(image.data(), 1, image.size(), f);
   std::fclose(f);
   std::printf("embree: wrote %s\n", argv[2]);
+  scene.reset();
+  tracer.reset();
   rtcReleaseScene(host.scene);
   rtcReleaseDevice(dev);
   return 0;

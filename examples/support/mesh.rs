@@ -8,8 +8,8 @@
 //! decides (the ray fails with `TraceError::InvalidHit` and renders black).
 
 use hall::shapes::Sky;
-use hall::trace::{Hit, Ray, occlusion_by_closest_hit, shadow_filter};
-use hall::{Attenuation, Light, Material, Offset, Rgb, Scene, Vec3};
+use hall::trace::{Hit, Lights, Materials, Ray, occlusion_by_closest_hit, shadow_filter};
+use hall::{Attenuation, Offset, Problem, Rgb, Scene, Vec3};
 use obvhs::BvhBuildParams;
 use obvhs::cwbvh::CwBvh;
 use obvhs::cwbvh::builder::build_cwbvh_from_tris;
@@ -17,18 +17,22 @@ use obvhs::ray::{Ray as BvhRay, RayHit};
 use obvhs::triangle::Triangle;
 use std::time::Duration;
 
-/// A mesh's material: uniform, or a checkerboard on two axes through `origin`.
+/// A mesh's surface: a material of the scene's table, and optionally a checkerboard of diffuse
+/// colors (each hit's diffuse override), as `hall::shapes::Surface`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MeshSurface {
-    /// One material everywhere.
-    Uniform(Material),
-    /// Squares of side `size`: `a` where ⌊u/size⌋ + ⌊v/size⌋ is even, `b` where odd, with
+    /// Material `id` everywhere.
+    Uniform(u32),
+    /// Material `material` with its Fdr replaced by a checkerboard: squares of side `size`,
+    /// diffuse color `a` where ⌊u/size⌋ + ⌊v/size⌋ is even, `b` where odd, with
     /// u = (p − origin)·u_axis and v = (p − origin)·v_axis (as `hall::shapes::Plane`).
     Checker {
-        /// Even squares.
-        a: Material,
-        /// Odd squares.
-        b: Material,
+        /// The material (its Fdr is replaced by the square's color).
+        material: u32,
+        /// The diffuse color of even squares.
+        a: Rgb,
+        /// The diffuse color of odd squares.
+        b: Rgb,
         /// Side of a square.
         size: f32,
         /// Where the squares start.
@@ -41,9 +45,16 @@ pub enum MeshSurface {
 }
 
 impl MeshSurface {
-    /// Returns 0 or 1: which of the surface's materials covers point `p` (always 0 when
-    /// uniform). The C++ host computes the same index into its material table.
-    pub fn index(&self, p: Vec3) -> usize {
+    /// Returns the surface's material index.
+    pub fn material(&self) -> u32 {
+        match *self {
+            MeshSurface::Uniform(m) | MeshSurface::Checker { material: m, .. } => m,
+        }
+    }
+
+    /// Returns 0 or 1: which square of the checkerboard covers point `p` (always 0 when
+    /// uniform). The C++ host computes the same parity.
+    pub fn square(&self, p: Vec3) -> usize {
         match *self {
             MeshSurface::Uniform(_) => 0,
             MeshSurface::Checker {
@@ -61,27 +72,12 @@ impl MeshSurface {
         }
     }
 
-    /// Returns the material at point `p`.
-    pub fn pick(&self, p: Vec3) -> Material {
+    /// Returns the material index and the diffuse override at point `p` (`None` when uniform).
+    pub fn pick(&self, p: Vec3) -> (u32, Option<Rgb>) {
         match *self {
-            MeshSurface::Uniform(m) => m,
-            MeshSurface::Checker { a, b, .. } => {
-                if self.index(p) == 0 {
-                    a
-                } else {
-                    b
-                }
-            }
-        }
-    }
-
-    /// Applies `f` to every material.
-    pub fn map(&mut self, mut f: impl FnMut(&mut Material)) {
-        match self {
-            MeshSurface::Uniform(m) => f(m),
-            MeshSurface::Checker { a, b, .. } => {
-                f(a);
-                f(b);
+            MeshSurface::Uniform(m) => (m, None),
+            MeshSurface::Checker { material, a, b, .. } => {
+                (material, Some(if self.square(p) == 0 { a } else { b }))
             }
         }
     }
@@ -165,17 +161,24 @@ pub fn surface_point(p: [Vec3; 3], n: [Vec3; 3], o: Vec3, d: Vec3) -> SurfacePoi
 }
 
 /// Returns `v` normalized by hall's own robust normalization, or the zero vector (which hall
-/// rejects as an unusable hit).
+/// rejects as an unusable hit). hall would normalize a raw normal itself, but it keeps one that
+/// is unit length to within 4 ulps as given (an interpolated normal between equal vertex
+/// normals), where this rounds it once more: normalizing here keeps this host's frames bit for
+/// bit what they were. (The Embree host hands hall raw normals; the two differ by an ulp there,
+/// far inside the `embree` test's tolerance.)
 fn unit_or_zero(v: Vec3) -> Vec3 {
     hall::optics::normalize(v).unwrap_or(Vec3::ZERO)
 }
 
-/// Meshes in one obvhs CWBVH, with lights, ambient light and a sky: a [`Scene`].
+/// Meshes in one obvhs CWBVH, over a validated material table, with lights, ambient light and a
+/// sky: a [`Scene`].
 pub struct MeshScene {
-    /// The meshes.
+    /// The meshes; each names its material in `materials`.
     pub meshes: Vec<Mesh>,
+    /// The material table.
+    pub materials: Materials,
     /// The lights.
-    pub lights: Vec<Light>,
+    pub lights: Lights,
     /// Ambient light Ia.
     pub ambient: Rgb,
     /// What escaping rays see.
@@ -184,15 +187,22 @@ pub struct MeshScene {
     tris: Vec<Triangle>,
     /// (mesh, triangle) of each BVH primitive.
     prims: Vec<(u32, u32)>,
-    /// Where each mesh's materials start in [`MeshScene::material_table`].
-    material_base: Vec<u32>,
     bvh: CwBvh,
     transmissive: bool,
 }
 
 impl MeshScene {
     /// Builds the BVH over every triangle of `meshes` (obvhs's medium-quality PLOC build).
-    pub fn new(meshes: Vec<Mesh>, lights: Vec<Light>, ambient: Rgb, sky: Sky) -> Self {
+    ///
+    /// # Panics
+    /// When a mesh names a material past the end of `materials`.
+    pub fn new(
+        meshes: Vec<Mesh>,
+        materials: Materials,
+        lights: Lights,
+        ambient: Rgb,
+        sky: Sky,
+    ) -> Self {
         let mut tris = Vec::new();
         let mut prims = Vec::new();
         for (mi, m) in meshes.iter().enumerate() {
@@ -215,28 +225,20 @@ impl MeshScene {
         let order = &bvh.primitive_indices;
         let tris = order.iter().map(|&i| tris[i as usize]).collect();
         let prims = order.iter().map(|&i| prims[i as usize]).collect();
-        let mut material_base = Vec::with_capacity(meshes.len());
-        let mut next = 0u32;
-        for m in &meshes {
-            material_base.push(next);
-            next += match m.surface {
-                MeshSurface::Uniform(_) => 1,
-                MeshSurface::Checker { .. } => 2,
-            };
-        }
-        let mut transmissive = false;
-        for m in &meshes {
-            let mut s = m.surface;
-            s.map(|mat| transmissive |= mat.transmits());
-        }
+        let transmissive = meshes.iter().any(|m| {
+            materials
+                .get(m.surface.material())
+                .expect("every mesh names a material of the table")
+                .transmits()
+        });
         Self {
             meshes,
+            materials,
             lights,
             ambient,
             sky,
             tris,
             prims,
-            material_base,
             bvh,
             transmissive,
         }
@@ -269,19 +271,25 @@ impl MeshScene {
             t.map(|i| m.normals[i as usize]),
         )
     }
-}
 
-impl MeshScene {
-    /// The closest hit as a C host reports it: distance, the raw surface point, and the index
-    /// into the flat material table of [`MeshScene::material_table`] (each mesh's materials in
-    /// order, the checker's two side by side), rather than a copy of the material.
-    pub fn intersect_indexed(&self, ray: &Ray) -> Option<(f32, SurfacePoint, u32)> {
+    /// The closest hit as a C host reports it: the raw surface point (normals not normalized,
+    /// zero where degenerate: hall normalizes them, or rejects the hit), the mesh's material
+    /// index and the checkerboard's diffuse override. [`Scene::intersect`] is this hit with
+    /// its normals normalized by the host.
+    pub fn intersect_raw(&self, ray: &Ray) -> Option<Hit> {
         let hit = self.closest(ray)?;
-        let (mi, _) = self.prims[hit.primitive_id as usize];
         let (mesh, p, n) = self.vertices(hit.primitive_id as usize);
         let sp = surface_point(p, n, ray.origin, ray.direction);
-        let base = self.material_base[mi as usize];
-        Some((hit.t, sp, base + mesh.surface.index(sp.point) as u32))
+        let (material, diffuse) = mesh.surface.pick(sp.point);
+        Some(Hit {
+            t: hit.t,
+            point: sp.point,
+            geometric_normal: sp.geometric_normal,
+            shading_normal: sp.shading_normal,
+            error: sp.error,
+            material,
+            diffuse,
+        })
     }
 
     /// The closest triangle hit along `ray`, if any.
@@ -291,30 +299,14 @@ impl MeshScene {
             .ray_traverse(Self::bvh_ray(ray), &mut hit, |r, id| self.tri_t(r, id))
             .then_some(hit)
     }
-
-    /// The materials that [`MeshScene::intersect_indexed`] indexes.
-    pub fn material_table(&self) -> Vec<Material> {
-        let mut table = Vec::new();
-        for m in &self.meshes {
-            let mut s = m.surface;
-            s.map(|mat| table.push(*mat));
-        }
-        table
-    }
 }
 
 impl Scene for MeshScene {
     fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        let hit = self.closest(ray)?;
-        let (mesh, p, n) = self.vertices(hit.primitive_id as usize);
-        let sp = surface_point(p, n, ray.origin, ray.direction);
-        Some(Hit {
-            t: hit.t,
-            point: sp.point,
-            geometric_normal: unit_or_zero(sp.geometric_normal),
-            shading_normal: unit_or_zero(sp.shading_normal),
-            material: mesh.surface.pick(sp.point),
-            error: sp.error,
+        self.intersect_raw(ray).map(|h| Hit {
+            geometric_normal: unit_or_zero(h.geometric_normal),
+            shading_normal: unit_or_zero(h.shading_normal),
+            ..h
         })
     }
 
@@ -322,22 +314,28 @@ impl Scene for MeshScene {
     /// transmissive crossing in (0, t_max) multiplies its [`shadow_filter`] and, for Hall's
     /// exponential Tt, T^(−t) on entering and T^(+t) on leaving, whose product over a chord is
     /// T^(t_out − t_in) whatever order the BVH visits the crossings in. Another kind of
-    /// interior attenuation falls back to hall's walk by closest hits.
-    fn occlusion(&self, ray: &Ray, offset: Offset) -> Rgb {
+    /// interior attenuation falls back to hall's walk by closest hits. (A diffuse override
+    /// changes only Fdr, which a shadow ray does not see: the table's material is used.)
+    fn occlusion(&self, ray: &Ray, offset: Offset) -> Result<Rgb, Problem> {
         let r = Self::bvh_ray(ray);
         if !self.transmissive {
             let miss = self.bvh.ray_traverse_miss(r, |r, id| self.tri_t(r, id));
-            return if miss { Rgb::WHITE } else { Rgb::BLACK };
+            return Ok(if miss { Rgb::WHITE } else { Rgb::BLACK });
         }
         let mut tr = Rgb::WHITE;
         let mut fallback = false;
+        let mut problem = None;
         let miss = self.bvh.ray_traverse_miss(r, |r, id| {
             let t = self.tri_t(r, id);
             if !t.is_finite() {
                 return t;
             }
             let (mesh, p, _) = self.vertices(id);
-            let m = mesh.surface.pick(ray.at(t));
+            let Some(m) = self.materials.get(mesh.surface.material()) else {
+                // Checked when the scene was built; end the query rather than guess.
+                problem = Some(Problem::MaterialId);
+                return t;
+            };
             if !m.transmits() {
                 return t;
             }
@@ -346,7 +344,7 @@ impl Scene for MeshScene {
             };
             let cos = ng.dot(ray.direction);
             let entering = cos < 0.0;
-            tr *= shadow_filter(&m, cos, entering);
+            tr *= shadow_filter(m, cos, entering);
             match m.tt {
                 Attenuation::None => {}
                 Attenuation::Exponential(k) if k.min_channel() > 0.0 => {
@@ -357,17 +355,24 @@ impl Scene for MeshScene {
             }
             f32::INFINITY
         });
+        if let Some(p) = problem {
+            return Err(p);
+        }
         if fallback {
             return occlusion_by_closest_hit(self, ray, offset);
         }
-        if miss {
+        Ok(if miss {
             tr.map(|c| c.clamp(0.0, 1.0))
         } else {
             Rgb::BLACK
-        }
+        })
     }
 
-    fn lights(&self) -> &[Light] {
+    fn materials(&self) -> &Materials {
+        &self.materials
+    }
+
+    fn lights(&self) -> &Lights {
         &self.lights
     }
 

@@ -3,8 +3,8 @@
 //! or on every core (one tracer shared by all threads: it is `Sync`), for throughput.
 
 use hall::shapes::{self, Camera, PixelColor};
-use hall::trace::{Hit, Ray};
-use hall::{Counters, Light, Offset, Rgb, Scene, Tracer, Vec3};
+use hall::trace::{Hit, Lights, Materials, Ray};
+use hall::{Counters, Offset, Problem, Rgb, Scene, Tracer, Vec3};
 use std::cell::Cell;
 use std::time::{Duration, Instant};
 
@@ -35,13 +35,16 @@ impl<S: Scene> Scene for Timed<'_, S> {
         self.intersect.set(self.intersect.get() + t.elapsed());
         h
     }
-    fn occlusion(&self, ray: &Ray, offset: Offset) -> Rgb {
+    fn occlusion(&self, ray: &Ray, offset: Offset) -> Result<Rgb, Problem> {
         let t = Instant::now();
         let o = self.inner.occlusion(ray, offset);
         self.occlusion.set(self.occlusion.get() + t.elapsed());
         o
     }
-    fn lights(&self) -> &[Light] {
+    fn materials(&self) -> &Materials {
+        self.inner.materials()
+    }
+    fn lights(&self) -> &Lights {
         self.inner.lights()
     }
     fn ambient(&self) -> Rgb {

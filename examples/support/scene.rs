@@ -9,7 +9,7 @@
 
 use super::mesh::{Mesh, MeshScene, MeshSurface};
 use hall::shapes::{Camera, Shape, Sky, Surface};
-use hall::{Attenuation, Light, Material, Rgb, Vec3};
+use hall::{Attenuation, Light, Lights, Material, Materials, Rgb, Vec3};
 
 /// The teapot's patch data (see the provenance header in the file).
 pub const TEAPOT: &str = include_str!("../data/teapot.txt");
@@ -244,12 +244,14 @@ pub fn floor(half: f32, y: f32, surface: MeshSurface) -> Mesh {
     mesh
 }
 
-/// The floor's two materials (even squares, odd squares).
-pub fn floor_materials() -> (Material, Material) {
-    (
-        Material::matte(Rgb::new(0.72, 0.1, 0.07)),
-        Material::matte(Rgb::new(0.8, 0.76, 0.66)),
-    )
+/// The floor's two diffuse colors (even squares, odd squares): the checkerboard's diffuse
+/// overrides of its one matte material ([`floor_material`]).
+pub const FLOOR_COLORS: (Rgb, Rgb) = (Rgb::new(0.72, 0.1, 0.07), Rgb::new(0.8, 0.76, 0.66));
+
+/// The floor's material: matte, its Fdr (the even squares' color) replaced per hit by the
+/// square's color.
+pub fn floor_material() -> Material {
+    Material::matte(FLOOR_COLORS.0)
 }
 
 /// The vase's glass: the preset with a stronger green-blue interior absorption, so its shadow
@@ -262,11 +264,12 @@ pub fn vase_glass() -> Material {
 }
 
 /// The lights: a warm key light and a cool fill.
-pub fn showcase_lights() -> Vec<Light> {
-    vec![
+pub fn showcase_lights() -> Lights {
+    Lights::new(vec![
         Light::point(Vec3::new(-5.0, 8.0, 6.0), Rgb::new(0.85, 0.66, 0.45)),
         Light::point(Vec3::new(6.0, 5.0, 2.0), Rgb::new(0.25, 0.35, 0.6)),
-    ]
+    ])
+    .expect("valid lights")
 }
 
 /// Ambient light.
@@ -288,10 +291,31 @@ pub const VASE_AT: Vec3 = Vec3::new(1.55, 0.005, 0.75);
 /// Half the side of the floor square.
 pub const FLOOR_HALF: f32 = 8.0;
 
-/// Returns the meshes of the showcase scene: teapot (gold), vase (glass), floor (checker).
+/// The showcase's material table, one material per mesh in mesh order. The Embree host
+/// (`examples/embree/host.cpp`) builds the same table in the same order:
+///
+/// | index | material | mesh |
+/// |---|---|---|
+/// | 0 ([`GOLD`]) | `Material::gold()` | the teapot |
+/// | 1 ([`GLASS`]) | [`vase_glass`] | the vase |
+/// | 2 ([`FLOOR`]) | [`floor_material`]: matte (0.72, 0.1, 0.07) | the floor, a checkerboard of diffuse overrides [`FLOOR_COLORS`] (even (0.72, 0.1, 0.07), odd (0.8, 0.76, 0.66)) |
+pub fn showcase_materials() -> Materials {
+    Materials::new(vec![Material::gold(), vase_glass(), floor_material()]).expect("valid materials")
+}
+
+/// The teapot's material index in [`showcase_materials`].
+pub const GOLD: u32 = 0;
+/// The vase's material index in [`showcase_materials`].
+pub const GLASS: u32 = 1;
+/// The floor's material index in [`showcase_materials`].
+pub const FLOOR: u32 = 2;
+
+/// Returns the meshes of the showcase scene: teapot (gold), vase (glass), floor (checker), over
+/// [`showcase_materials`].
 pub fn showcase_meshes() -> Vec<Mesh> {
-    let (a, b) = floor_materials();
+    let (a, b) = FLOOR_COLORS;
     let checker = MeshSurface::Checker {
+        material: FLOOR,
         a,
         b,
         size: 1.0,
@@ -304,13 +328,13 @@ pub fn showcase_meshes() -> Vec<Mesh> {
             TEAPOT_DIVISIONS,
             TEAPOT_SCALE,
             TEAPOT_AT,
-            MeshSurface::Uniform(Material::gold()),
+            MeshSurface::Uniform(GOLD),
         ),
         lathe(
             &profile_rings(&VASE_PROFILE, &VASE_CREASES),
             LATHE_SEGMENTS,
             VASE_AT,
-            MeshSurface::Uniform(vase_glass()),
+            MeshSurface::Uniform(GLASS),
         ),
         floor(FLOOR_HALF, 0.0, checker),
     ]
@@ -329,7 +353,13 @@ pub fn showcase_camera() -> Camera {
 /// Returns the showcase scene and its camera.
 pub fn showcase() -> (MeshScene, Camera) {
     (
-        MeshScene::new(showcase_meshes(), showcase_lights(), AMBIENT, SKY),
+        MeshScene::new(
+            showcase_meshes(),
+            showcase_materials(),
+            showcase_lights(),
+            AMBIENT,
+            SKY,
+        ),
         showcase_camera(),
     )
 }
@@ -421,7 +451,13 @@ pub fn default_scene_as_meshes(level: u32) -> (MeshScene, Camera) {
                 meshes.push(m);
             }
             Shape::Plane(p) => {
-                let Surface::Checker { a, b, size } = p.surface else {
+                let Surface::Checker {
+                    material,
+                    a,
+                    b,
+                    size,
+                } = p.surface
+                else {
                     unreachable!("the default floor is a checkerboard")
                 };
                 let (u_axis, v_axis) = p.normal.any_orthonormal_pair();
@@ -432,6 +468,7 @@ pub fn default_scene_as_meshes(level: u32) -> (MeshScene, Camera) {
                     normals: vec![p.normal; 4],
                     triangles: vec![[0, 1, 2], [0, 2, 3]],
                     surface: MeshSurface::Checker {
+                        material,
                         a,
                         b,
                         size,
@@ -446,7 +483,13 @@ pub fn default_scene_as_meshes(level: u32) -> (MeshScene, Camera) {
         }
     }
     (
-        MeshScene::new(meshes, scene.lights.clone(), scene.ambient, scene.sky),
+        MeshScene::new(
+            meshes,
+            scene.materials.clone(),
+            scene.lights.clone(),
+            scene.ambient,
+            scene.sky,
+        ),
         camera,
     )
 }

@@ -9,26 +9,38 @@ use crate::fresnel;
 use crate::optics;
 use glam::Vec3;
 
-/// Returns the half vector H = (V + L)/|V + L|, unit length; the zero vector when l = −v (no
-/// half vector), when the sum underflows, or when an input is NaN or infinite. `v` (to the
-/// viewer) and `l` (to the light) should be unit length.
+/// Returns the half vector H = (V + L)/|V + L|, unit length, of `v` (to the viewer) and `l` (to
+/// the light), each normalized here first (any non-zero length). The zero vector when either is
+/// zero or not finite, or when l = −v (no half vector).
 #[unsafe(no_mangle)]
 pub extern "C" fn hall_half_vector(v: hall_vec3, l: hall_vec3) -> hall_vec3 {
     guard(hall_vec3::default(), || {
-        optics::half_vector(v.into(), l.into()).into()
+        let (Some(v), Some(l)) = (optics::normalize(v.into()), optics::normalize(l.into())) else {
+            return hall_vec3::default();
+        };
+        optics::half_vector(v, l).into()
     })
 }
 
-/// Returns the mirror direction R = 2(N·V)N − V, pointing away from the surface like `v`.
-/// `n` is normalized here (a zero or non-finite `n` gives the zero vector); `v` may have any
-/// length. NaN in `v` gives NaN components.
+/// Returns the mirror direction R = 2(N·V)N − V, pointing away from the surface like `v`, of
+/// `v`'s length. `n` is normalized here (a zero or non-finite `n` gives the zero vector); `v` may
+/// have any finite length (up to FLT_MAX: no overflow). NaN in `v` gives NaN components.
 #[unsafe(no_mangle)]
 pub extern "C" fn hall_reflect(v: hall_vec3, n: hall_vec3) -> hall_vec3 {
     guard(hall_vec3::default(), || {
         let Some(n) = crate::optics::normalize(Vec3::from(n)) else {
             return hall_vec3::default();
         };
-        optics::reflect(v.into(), n).into()
+        // R has |V|'s length: for |V| beyond 1e30, reflect V scaled below 2 in each component,
+        // so that 2(N·V)N cannot overflow near FLT_MAX, and scale back (by a power of two; below
+        // 1e30 the direct formula cannot overflow and is used as is).
+        let v = Vec3::from(v);
+        let m = v.abs().max_element();
+        if m > 1e30 && m.is_finite() {
+            let s = f32::from_bits((m.to_bits() >> 23) << 23); // the power of two ≤ m
+            return (optics::reflect(v / s, n) * s).into();
+        }
+        optics::reflect(v, n).into()
     })
 }
 

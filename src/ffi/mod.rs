@@ -3,8 +3,14 @@
 //! boundary `unsafe`; the rest of the crate never depends on it.
 //!
 //! Conventions, as the header states them to C readers:
+//! - ABI version 1 ([`HALL_ABI_VERSION`], [`hall_abi_version`]). Structs a host passes in start
+//!   with a `size` field (`sizeof` the struct, or 0 for the defaults where that is allowed): a
+//!   host built against another `hall.h` is told so ([`Problem::StructSize`]) instead of being
+//!   misread. Structs hall writes keep `reserved` room, zero today, for later fields.
 //! - Pure helpers return values. Anything that can fail returns a [`hall_status`] and writes
-//!   its results through out-pointers, **only on success**.
+//!   its results through out-pointers, **only on success**; the entry points that trace or
+//!   prepare also fill an optional [`hall_error`] with the detail ([`Problem`], as
+//!   `hall_detail`), the ray's kind and depth, and the table entry or batch index.
 //! - No panic crosses the boundary: every entry point body runs inside one panic guard
 //!   (`guard`) and reports [`hall_status::Panic`] (or a documented fallback value).
 //! - Values that C supplies for an enum are taken as `uint32_t` and converted with `TryFrom`:
@@ -16,18 +22,19 @@
 #![allow(non_camel_case_types)]
 
 mod helpers;
+mod material;
+mod scene;
 mod shade;
 mod trace;
 
 pub use helpers::*;
+pub use material::*;
+pub use scene::*;
 pub use shade::*;
 pub use trace::*;
 
-use crate::attenuation::Attenuation;
 use crate::color::Rgb;
-use crate::fresnel::Fresnel;
-use crate::light::{Falloff, Light};
-use crate::material::{Material, SpecularLobe, TransmissionLobe};
+use crate::error::{Problem, RayKind, TraceError};
 use core::ffi::c_char;
 use glam::Vec3;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -120,6 +127,199 @@ pub enum hall_status {
     CallbackFailed = 5,
     /// hall panicked internally (a bug in hall); the call had no effect.
     Panic = 6,
+    /// A batch was valid and traced, and every result was written, but at least one ray
+    /// failed: each result's `status` and `detail` say which and why. (The other failure
+    /// statuses from a batch mean the call was rejected and nothing was written.)
+    RaysFailed = 7,
+}
+
+/// The C ABI's version: a host checks `hall_abi_version() == HALL_ABI_VERSION` once at start-up
+/// (`HALL_ABI_VERSION` is the header's macro). It changes only when a layout or a contract
+/// changes incompatibly; fields added at the end of a `size`d struct, or in `reserved` room,
+/// keep it.
+pub const HALL_ABI_VERSION: u32 = 1;
+
+/// Returns the library's C ABI version (1): compare it with the header's `HALL_ABI_VERSION`.
+#[unsafe(no_mangle)]
+pub extern "C" fn hall_abi_version() -> u32 {
+    HALL_ABI_VERSION
+}
+
+/// What went wrong, in detail, for the entry points that take a `hall_error *` (which may be
+/// NULL). Written on every return, success included (then all zero but `index`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct hall_error {
+    /// The status the call returned; for a batch that returned `HALL_STATUS_RAYS_FAILED`, the
+    /// first failed ray's own status (`HALL_STATUS_INVALID_HIT`, `HALL_STATUS_CALLBACK_FAILED`,
+    /// …).
+    pub status: hall_status,
+    /// A `hall_detail` value: which check failed (0: no detail, as for a NULL pointer or a
+    /// callback that reported failure). `hall_detail_str` names it.
+    pub detail: u32,
+    /// A `hall_ray_kind` value: the kind of the ray whose answer failed the check (meaningful
+    /// for `HALL_STATUS_INVALID_HIT` and `HALL_STATUS_CALLBACK_FAILED`; 0 otherwise, which is
+    /// also `HALL_RAY_KIND_PRIMARY`: read it with the status). `hall_ray_kind_str` names it.
+    pub ray_kind: u32,
+    /// That ray's depth (the primary ray is 0).
+    pub depth: u32,
+    /// The index of the offending entry: the material or light in the table given to
+    /// `hall_scene_new`, or the first failed ray in a batch; `UINT64_MAX` when none applies.
+    pub index: u64,
+}
+
+impl Default for hall_error {
+    fn default() -> Self {
+        hall_error {
+            status: hall_status::Ok,
+            detail: 0,
+            ray_kind: 0,
+            depth: 0,
+            index: u64::MAX,
+        }
+    }
+}
+
+/// A failure inside the C layer, on its way to a `hall_status` and a `hall_error`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Fail {
+    pub(crate) status: hall_status,
+    pub(crate) detail: Option<Problem>,
+    pub(crate) kind: RayKind,
+    pub(crate) depth: u32,
+    pub(crate) index: Option<u64>,
+}
+
+impl Fail {
+    pub(crate) const fn new(status: hall_status, detail: Problem) -> Self {
+        Fail {
+            status,
+            detail: Some(detail),
+            kind: RayKind::Primary,
+            depth: 0,
+            index: None,
+        }
+    }
+    pub(crate) const fn arg(detail: Problem) -> Self {
+        Self::new(hall_status::InvalidArgument, detail)
+    }
+    pub(crate) const fn at(self, index: usize) -> Self {
+        Fail {
+            index: Some(index as u64),
+            ..self
+        }
+    }
+    pub(crate) fn error(&self) -> hall_error {
+        hall_error {
+            status: self.status,
+            detail: self.detail.map_or(0, Problem::code),
+            ray_kind: self.kind as u32,
+            depth: self.depth,
+            index: self.index.unwrap_or(u64::MAX),
+        }
+    }
+}
+
+impl From<hall_status> for Fail {
+    fn from(status: hall_status) -> Self {
+        Fail {
+            status,
+            detail: None,
+            kind: RayKind::Primary,
+            depth: 0,
+            index: None,
+        }
+    }
+}
+
+impl From<Fail> for hall_status {
+    fn from(f: Fail) -> Self {
+        f.status
+    }
+}
+
+impl From<TraceError> for Fail {
+    fn from(e: TraceError) -> Self {
+        match e {
+            TraceError::InvalidSettings(p)
+            | TraceError::InvalidRay(p)
+            | TraceError::InvalidScene(p) => Fail::arg(p),
+            TraceError::InvalidHit {
+                problem,
+                kind,
+                depth,
+            } => Fail {
+                status: hall_status::InvalidHit,
+                detail: Some(problem),
+                kind,
+                depth,
+                index: None,
+            },
+        }
+    }
+}
+
+/// Writes `e` to `*out` when `out` is not NULL (and aligned).
+///
+/// # Safety
+/// A non-null `out` must be valid for writes.
+#[inline]
+pub(crate) unsafe fn report(out: *mut hall_error, e: hall_error) {
+    if !out.is_null() && out.is_aligned() {
+        // SAFETY: the caller's contract.
+        unsafe { out.write(e) };
+    }
+}
+
+/// Runs `f`, writes its outcome to `*error` (when not NULL) and returns its status.
+///
+/// # Safety
+/// As [`report`].
+#[inline]
+pub(crate) unsafe fn reporting(
+    error: *mut hall_error,
+    f: impl FnOnce() -> Result<hall_status, Fail>,
+) -> hall_status {
+    let e = match f() {
+        Ok(status) => hall_error {
+            status,
+            ..hall_error::default()
+        },
+        Err(fail) => fail.error(),
+    };
+    // SAFETY: the caller's contract.
+    unsafe { report(error, e) };
+    e.status
+}
+
+/// Returns a static, NUL-terminated English description of a `hall_detail` code. Never NULL:
+/// 0 gives "no detail", unknown codes "unknown detail". Owned by hall, valid for the life of
+/// the program.
+#[unsafe(no_mangle)]
+pub extern "C" fn hall_detail_str(detail: u32) -> *const c_char {
+    guard(c"unknown detail".as_ptr(), || {
+        if detail == 0 {
+            return c"no detail".as_ptr();
+        }
+        match Problem::from_code(detail) {
+            Some(p) => p.c_description().as_ptr(),
+            None => c"unknown detail".as_ptr(),
+        }
+    })
+}
+
+/// Returns a static, NUL-terminated name for a `hall_ray_kind` value ("primary", "reflected",
+/// "transmitted", "shadow"); "unknown ray kind" otherwise. Never NULL.
+#[unsafe(no_mangle)]
+pub extern "C" fn hall_ray_kind_str(kind: u32) -> *const c_char {
+    match kind {
+        0 => c"primary",
+        1 => c"reflected",
+        2 => c"transmitted",
+        3 => c"shadow",
+        _ => c"unknown ray kind",
+    }
+    .as_ptr()
 }
 
 /// Returns a static, NUL-terminated English name for a status code. Never NULL: unknown codes
@@ -134,6 +334,7 @@ pub extern "C" fn hall_status_str(status: u32) -> *const c_char {
         4 => b"invalid hit from a scene callback\0",
         5 => b"scene callback failed\0",
         6 => b"internal panic\0",
+        7 => b"some rays of the batch failed\0",
         _ => b"unknown status\0",
     };
     s.as_ptr().cast()
@@ -169,24 +370,27 @@ pub(crate) unsafe fn arg<'a, T>(p: *const T) -> Result<&'a T, hall_status> {
     Ok(unsafe { &*p })
 }
 
-/// Returns a slice for a C pointer and count; a NULL pointer is allowed only with count 0.
+/// Returns a slice for a C pointer and count; a NULL pointer is allowed only with count 0. A
+/// count whose bytes do not fit in `isize::MAX` is [`Problem::Count`].
 ///
 /// # Safety
 /// A non-null, aligned `p` must point to `count` valid `T`s for the returned lifetime.
 #[inline]
-pub(crate) unsafe fn slice_arg<'a, T>(p: *const T, count: usize) -> Result<&'a [T], hall_status> {
+pub(crate) unsafe fn slice_arg<'a, T>(p: *const T, count: usize) -> Result<&'a [T], Fail> {
     if count == 0 {
         return Ok(&[]);
     }
     if p.is_null() {
-        return Err(hall_status::NullArgument);
+        return Err(hall_status::NullArgument.into());
     }
-    if !p.is_aligned()
-        || count
-            .checked_mul(size_of::<T>())
-            .is_none_or(|b| b > isize::MAX as usize)
+    if !p.is_aligned() {
+        return Err(hall_status::InvalidArgument.into());
+    }
+    if count
+        .checked_mul(size_of::<T>())
+        .is_none_or(|b| b > isize::MAX as usize)
     {
-        return Err(hall_status::InvalidArgument);
+        return Err(Fail::arg(Problem::Count));
     }
     // SAFETY: non-null, aligned, size fits isize; validity is the caller's contract.
     Ok(unsafe { std::slice::from_raw_parts(p, count) })
@@ -207,7 +411,7 @@ pub(crate) fn out_arg<T>(p: *mut T) -> Result<(), hall_status> {
 /// Checks an out-pointer to `count` elements as [`slice_arg`] checks an in-pointer: NULL is
 /// allowed only with count 0, and `count` elements must fit in `isize::MAX` bytes.
 #[inline]
-pub(crate) fn out_slice_arg<T>(p: *mut T, count: usize) -> Result<(), hall_status> {
+pub(crate) fn out_slice_arg<T>(p: *mut T, count: usize) -> Result<(), Fail> {
     if count == 0 {
         return Ok(());
     }
@@ -216,361 +420,10 @@ pub(crate) fn out_slice_arg<T>(p: *mut T, count: usize) -> Result<(), hall_statu
         .checked_mul(size_of::<T>())
         .is_none_or(|b| b > isize::MAX as usize)
     {
-        return Err(hall_status::InvalidArgument);
+        return Err(Fail::arg(Problem::Count));
     }
     Ok(())
 }
-
-/// The kind of a [`hall_fresnel`] (`uint32_t` in C).
-#[repr(u32)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum hall_fresnel_kind {
-    /// The lecture's constant color: `color`.
-    Constant = 0,
-    /// Schlick's approximation with F0 from the indices.
-    Schlick = 1,
-    /// Schlick's approximation with the colored F0 `color`.
-    SchlickF0 = 2,
-    /// Exact unpolarized dielectric Fresnel from the indices.
-    Dielectric = 3,
-    /// Conductor with complex index `eta + i k` per channel.
-    Conductor = 4,
-}
-
-/// A material's Fresnel choice. `kind` is a `hall_fresnel_kind` value; `color` is used by
-/// CONSTANT (the color) and SCHLICK_F0 (F0); `eta` and `k` by CONDUCTOR.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct hall_fresnel {
-    /// A `hall_fresnel_kind` value.
-    pub kind: u32,
-    /// The constant color, or F0.
-    pub color: hall_rgb,
-    /// Conductor: real part of the index per channel.
-    pub eta: hall_rgb,
-    /// Conductor: extinction coefficient per channel (≥ 0).
-    pub k: hall_rgb,
-}
-
-/// The kind of a [`hall_attenuation`] (`uint32_t` in C).
-#[repr(u32)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum hall_attenuation_kind {
-    /// No attenuation.
-    None = 0,
-    /// Hall's T^D, `value` = T per unit distance in [0, 1].
-    Exponential = 1,
-    /// Glassner's 1/(1 + aD), `value` = a ≥ 0.
-    Glassner = 2,
-}
-
-/// Attenuation over distance: `kind` is a `hall_attenuation_kind` value.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct hall_attenuation {
-    /// A `hall_attenuation_kind` value.
-    pub kind: u32,
-    /// T for EXPONENTIAL, a for GLASSNER.
-    pub value: hall_rgb,
-}
-
-/// The lobe of the reflected highlight (`uint32_t` in C).
-#[repr(u32)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum hall_specular_lobe {
-    /// Hall's (N·H)^n.
-    HalfVector = 0,
-    /// Phong's (R·V)^n, clamped at 0.
-    Phong = 1,
-}
-
-/// The lobe of the transmitted highlight (`uint32_t` in C).
-#[repr(u32)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum hall_transmission_lobe {
-    /// Hall's (−N·H')^n'.
-    HalfVector = 0,
-    /// The Phong-like (T·L)^n'.
-    Phong = 1,
-}
-
-/// Every coefficient of the Hall model for one surface (see the Rust `hall::Material`):
-/// I = ksr Σ Il Fsr (N·H)^n + kst Σ Il Fst (−N·H')^n' + kdr Σ Il Fdr (N·L), plus
-/// ksr Isr Fsr Tr^D + kst Ist Fst Tt^D + kdr Ia Fdr.
-///
-/// Fill it from a preset with `hall_material_preset` and adjust fields. `ior` is the index of the
-/// material's inside, `tt` the attenuation inside it, `tr` that of reflected segments.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct hall_material {
-    /// Specular reflection coefficient.
-    pub ksr: f32,
-    /// Specular transmission coefficient.
-    pub kst: f32,
-    /// Diffuse reflection coefficient.
-    pub kdr: f32,
-    /// Fresnel reflectance choice.
-    pub fsr: hall_fresnel,
-    /// Fresnel transmittance choice.
-    pub fst: hall_fresnel,
-    /// Diffuse color.
-    pub fdr: hall_rgb,
-    /// Exponent of the reflected highlight (≥ 0; infinity allowed).
-    pub n: f32,
-    /// Exponent of the transmitted highlight (≥ 0; infinity allowed).
-    pub n_t: f32,
-    /// Refractive index of the inside (> 0).
-    pub ior: f32,
-    /// Attenuation of reflected segments.
-    pub tr: hall_attenuation,
-    /// Attenuation inside the material.
-    pub tt: hall_attenuation,
-    /// A `hall_specular_lobe` value.
-    pub specular_lobe: u32,
-    /// A `hall_transmission_lobe` value.
-    pub transmission_lobe: u32,
-}
-
-/// The kind of a [`hall_light`] (`uint32_t` in C).
-#[repr(u32)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum hall_light_kind {
-    /// A point light at `vector`.
-    Point = 0,
-    /// A light at infinity in direction `vector` (toward the light; normalized by hall).
-    Directional = 1,
-}
-
-/// Distance falloff of a point light (`uint32_t` in C).
-#[repr(u32)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum hall_falloff {
-    /// None: Hall's model.
-    None = 0,
-    /// 1/r².
-    InverseSquare = 1,
-}
-
-/// A light. `kind` is a `hall_light_kind` value; `vector` is the position of a point light or
-/// the direction toward a directional one; `falloff` a `hall_falloff` value (point lights).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct hall_light {
-    /// A `hall_light_kind` value.
-    pub kind: u32,
-    /// Position (POINT) or direction toward the light (DIRECTIONAL).
-    pub vector: hall_vec3,
-    /// Color and intensity.
-    pub intensity: hall_rgb,
-    /// A `hall_falloff` value.
-    pub falloff: u32,
-}
-
-fn finite_rgb(c: hall_rgb) -> bool {
-    c.r.is_finite() && c.g.is_finite() && c.b.is_finite()
-}
-
-impl TryFrom<&hall_fresnel> for Fresnel {
-    type Error = hall_status;
-    fn try_from(f: &hall_fresnel) -> Result<Self, hall_status> {
-        Ok(match f.kind {
-            0 => Fresnel::Constant(f.color.into()),
-            1 => Fresnel::Schlick,
-            2 => Fresnel::SchlickF0(f.color.into()),
-            3 => Fresnel::Dielectric,
-            4 => Fresnel::Conductor {
-                eta: f.eta.into(),
-                k: f.k.into(),
-            },
-            _ => return Err(hall_status::InvalidMaterial),
-        })
-    }
-}
-
-impl From<&Fresnel> for hall_fresnel {
-    fn from(f: &Fresnel) -> Self {
-        let mut out = hall_fresnel::default();
-        match *f {
-            Fresnel::Constant(c) => {
-                out.kind = hall_fresnel_kind::Constant as u32;
-                out.color = c.into();
-            }
-            Fresnel::Schlick => out.kind = hall_fresnel_kind::Schlick as u32,
-            Fresnel::SchlickF0(c) => {
-                out.kind = hall_fresnel_kind::SchlickF0 as u32;
-                out.color = c.into();
-            }
-            Fresnel::Dielectric => out.kind = hall_fresnel_kind::Dielectric as u32,
-            Fresnel::Conductor { eta, k } => {
-                out.kind = hall_fresnel_kind::Conductor as u32;
-                out.eta = eta.into();
-                out.k = k.into();
-            }
-        }
-        out
-    }
-}
-
-impl TryFrom<&hall_attenuation> for Attenuation {
-    type Error = hall_status;
-    fn try_from(a: &hall_attenuation) -> Result<Self, hall_status> {
-        Ok(match a.kind {
-            0 => Attenuation::None,
-            1 => Attenuation::Exponential(a.value.into()),
-            2 => Attenuation::Glassner(a.value.into()),
-            _ => return Err(hall_status::InvalidArgument),
-        })
-    }
-}
-
-impl From<&Attenuation> for hall_attenuation {
-    fn from(a: &Attenuation) -> Self {
-        match *a {
-            Attenuation::None => hall_attenuation::default(),
-            Attenuation::Exponential(t) => hall_attenuation {
-                kind: hall_attenuation_kind::Exponential as u32,
-                value: t.into(),
-            },
-            Attenuation::Glassner(a) => hall_attenuation {
-                kind: hall_attenuation_kind::Glassner as u32,
-                value: a.into(),
-            },
-        }
-    }
-}
-
-impl TryFrom<&hall_material> for Material {
-    type Error = hall_status;
-    /// Converts and validates: unknown enum values and materials that fail
-    /// [`Material::validate`] give [`hall_status::InvalidMaterial`].
-    fn try_from(m: &hall_material) -> Result<Self, hall_status> {
-        let bad = |_| hall_status::InvalidMaterial;
-        let mat = Material {
-            ksr: m.ksr,
-            kst: m.kst,
-            kdr: m.kdr,
-            fsr: Fresnel::try_from(&m.fsr)?,
-            fst: Fresnel::try_from(&m.fst)?,
-            fdr: m.fdr.into(),
-            n: m.n,
-            n_t: m.n_t,
-            ior: m.ior,
-            tr: Attenuation::try_from(&m.tr).map_err(bad)?,
-            tt: Attenuation::try_from(&m.tt).map_err(bad)?,
-            specular_lobe: match m.specular_lobe {
-                0 => SpecularLobe::HalfVector,
-                1 => SpecularLobe::Phong,
-                _ => return Err(hall_status::InvalidMaterial),
-            },
-            transmission_lobe: match m.transmission_lobe {
-                0 => TransmissionLobe::HalfVector,
-                1 => TransmissionLobe::Phong,
-                _ => return Err(hall_status::InvalidMaterial),
-            },
-        };
-        mat.validate().map_err(|_| hall_status::InvalidMaterial)?;
-        Ok(mat)
-    }
-}
-
-impl From<&Material> for hall_material {
-    fn from(m: &Material) -> Self {
-        hall_material {
-            ksr: m.ksr,
-            kst: m.kst,
-            kdr: m.kdr,
-            fsr: (&m.fsr).into(),
-            fst: (&m.fst).into(),
-            fdr: m.fdr.into(),
-            n: m.n,
-            n_t: m.n_t,
-            ior: m.ior,
-            tr: (&m.tr).into(),
-            tt: (&m.tt).into(),
-            specular_lobe: match m.specular_lobe {
-                SpecularLobe::HalfVector => 0,
-                SpecularLobe::Phong => 1,
-            },
-            transmission_lobe: match m.transmission_lobe {
-                TransmissionLobe::HalfVector => 0,
-                TransmissionLobe::Phong => 1,
-            },
-        }
-    }
-}
-
-impl TryFrom<&hall_light> for Light {
-    type Error = hall_status;
-    /// Unknown kinds or falloffs, non-finite vectors or intensities, negative intensities and a
-    /// zero direction give [`hall_status::InvalidArgument`].
-    fn try_from(l: &hall_light) -> Result<Self, hall_status> {
-        let v = Vec3::from(l.vector);
-        let i = Rgb::from(l.intensity);
-        if !v.is_finite() || !finite_rgb(l.intensity) || i.min_channel() < 0.0 {
-            return Err(hall_status::InvalidArgument);
-        }
-        match l.kind {
-            0 => Ok(Light::Point {
-                position: v,
-                intensity: i,
-                falloff: match l.falloff {
-                    0 => Falloff::None,
-                    1 => Falloff::InverseSquare,
-                    _ => return Err(hall_status::InvalidArgument),
-                },
-            }),
-            1 => {
-                let d = crate::optics::normalize(v).ok_or(hall_status::InvalidArgument)?;
-                Ok(Light::Directional {
-                    direction: d,
-                    intensity: i,
-                })
-            }
-            _ => Err(hall_status::InvalidArgument),
-        }
-    }
-}
-
-impl From<&Light> for hall_light {
-    /// The light as C sees it (the inverse of the `TryFrom` above for every valid light).
-    fn from(l: &Light) -> Self {
-        match *l {
-            Light::Point {
-                position,
-                intensity,
-                falloff,
-            } => hall_light {
-                kind: 0,
-                vector: position.into(),
-                intensity: intensity.into(),
-                falloff: match falloff {
-                    Falloff::None => 0,
-                    Falloff::InverseSquare => 1,
-                },
-            },
-            Light::Directional {
-                direction,
-                intensity,
-            } => hall_light {
-                kind: 1,
-                vector: direction.into(),
-                intensity: intensity.into(),
-                falloff: 0,
-            },
-        }
-    }
-}
-
-// The layouts C sees; tests/c/bad_input.c and examples/c/host.cpp assert the same numbers.
-const _: () = {
-    assert!(size_of::<hall_vec3>() == 12 && align_of::<hall_vec3>() == 4);
-    assert!(size_of::<hall_rgb>() == 12 && align_of::<hall_rgb>() == 4);
-    assert!(size_of::<hall_fresnel>() == 40);
-    assert!(size_of::<hall_attenuation>() == 16);
-    assert!(size_of::<hall_material>() == 156 && align_of::<hall_material>() == 4);
-    assert!(size_of::<hall_light>() == 32);
-    assert!(size_of::<hall_status>() == 4);
-};
 
 #[cfg(test)]
 mod tests {

@@ -1,10 +1,10 @@
 //! Materials and local shading of one point, for C.
 
 use super::{
-    arg, guard, hall_light, hall_material, hall_rgb, hall_status, hall_vec3, out_arg, slice_arg,
+    arg, guard, hall_error, hall_light, hall_material, hall_rgb, hall_status, hall_vec3, out_arg,
+    reporting, slice_arg,
 };
 use crate::color::Rgb;
-use crate::light::Light;
 use crate::material::Material;
 use crate::shading::{self, ShadingGeometry, Terms};
 use glam::Vec3;
@@ -73,20 +73,46 @@ pub unsafe extern "C" fn hall_material_preset(
 
 /// Checks a material: `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT`, or
 /// `HALL_STATUS_INVALID_MATERIAL` (a negative or non-finite coefficient or color, a negative or
-/// NaN exponent, an index not positive and finite, an unknown enum value).
+/// NaN exponent, an index not positive and finite, an unknown enum value). `*error` (when not
+/// NULL) gets the detail. `hall_scene_new` runs the same check on every entry of its table.
 ///
 /// # Safety
-/// `m` must be NULL or point to a readable `hall_material`.
+/// `m` must be NULL or point to a readable `hall_material`; `error` NULL or writable.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn hall_material_validate(m: *const hall_material) -> hall_status {
+pub unsafe extern "C" fn hall_material_validate(
+    m: *const hall_material,
+    error: *mut hall_error,
+) -> hall_status {
     guard(hall_status::Panic, || {
         // SAFETY: the caller's contract.
-        match unsafe { arg(m) } {
-            Ok(m) => match Material::try_from(m) {
-                Ok(_) => hall_status::Ok,
-                Err(e) => e,
-            },
-            Err(e) => e,
+        unsafe {
+            reporting(error, || {
+                super::material_from(arg(m)?)?;
+                Ok(hall_status::Ok)
+            })
+        }
+    })
+}
+
+/// Checks a light: `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT`, or
+/// `HALL_STATUS_INVALID_ARGUMENT` (a non-finite position, a zero or non-finite direction, a
+/// negative or non-finite intensity, an unknown kind or falloff). `*error` (when not NULL) gets
+/// the detail. `hall_scene_new` runs the same check on every light.
+///
+/// # Safety
+/// `l` must be NULL or point to a readable `hall_light`; `error` NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn hall_light_validate(
+    l: *const hall_light,
+    error: *mut hall_error,
+) -> hall_status {
+    guard(hall_status::Panic, || {
+        // SAFETY: the caller's contract.
+        unsafe {
+            reporting(error, || {
+                super::light_from(arg(l)?)?;
+                Ok(hall_status::Ok)
+            })
         }
     })
 }
@@ -238,7 +264,7 @@ pub unsafe extern "C" fn hall_shade_local(
                 // SAFETY: the caller's contract.
                 unsafe { slice_arg(visibility, light_count)? }
             };
-            let m = Material::try_from(m)?;
+            let m = super::material_from(m)?;
             let n = unit(g.n)?;
             let v = unit(g.v)?;
             if n.dot(v) < 0.0 {
@@ -260,7 +286,7 @@ pub unsafe extern "C" fn hall_shade_local(
                 ..Terms::default()
             };
             for (j, l) in lights.iter().enumerate() {
-                let light = Light::try_from(l)?;
+                let light = super::light_from(l)?;
                 let vis_j = vis.get(j).map_or(Rgb::WHITE, |&c| Rgb::from(c));
                 if !vis_j.is_finite() || vis_j.min_channel() < 0.0 {
                     return Err(hall_status::InvalidArgument);

@@ -197,14 +197,41 @@ fn v64(v: glam::Vec3) -> DVec3 {
 impl Scene64 {
     /// Returns the f64 copy of `scene`: every position, radius, extent, color and material
     /// field converted exactly; with `exact_fresnel`, Schlick's Fresnel becomes the exact
-    /// dielectric (the reference of the trade-off chart uses `true`).
+    /// dielectric (the reference of the trade-off chart uses `true`). A checkerboard's two
+    /// colors become two f64 materials (its material with each color as Fdr).
+    ///
+    /// # Panics
+    /// When a shape names a material past the end of the scene's table.
     #[must_use]
     pub fn from_list(scene: &ListScene, exact_fresnel: bool) -> Self {
+        let table = |id: u32| -> crate::Material {
+            *scene
+                .materials
+                .get(id)
+                .expect("every shape names a material of the scene's table")
+        };
         let surface = |s: &Surface| match *s {
-            Surface::Uniform(m) => Surface64::Uniform(material64(&m, exact_fresnel)),
-            Surface::Checker { a, b, size } => Surface64::Checker {
-                a: material64(&a, exact_fresnel),
-                b: material64(&b, exact_fresnel),
+            Surface::Uniform(m) => Surface64::Uniform(material64(&table(m), exact_fresnel)),
+            Surface::Checker {
+                material,
+                a,
+                b,
+                size,
+            } => Surface64::Checker {
+                a: material64(
+                    &crate::Material {
+                        fdr: a,
+                        ..table(material)
+                    },
+                    exact_fresnel,
+                ),
+                b: material64(
+                    &crate::Material {
+                        fdr: b,
+                        ..table(material)
+                    },
+                    exact_fresnel,
+                ),
                 size: f64::from(size),
             },
         };
@@ -228,6 +255,7 @@ impl Scene64 {
             .collect();
         let lights = scene
             .lights
+            .as_slice()
             .iter()
             .map(|l| match *l {
                 Light::Point {

@@ -1,0 +1,514 @@
+//! The host boundary: what a host's geometry answers ([`Scene`]: closest hits, occlusion, the
+//! environment), what it answers with ([`Hit`]), and the tables it hands hall once
+//! ([`Materials`], [`Lights`]), validated when they are built.
+//!
+//! **Materials by identity.** A hit names its material by index into the scene's [`Materials`]
+//! (`Hit::material`), and may carry a per-hit diffuse color (`Hit::diffuse`: a texture or a
+//! checkerboard) that replaces the material's Fdr at that point. The tracer borrows the table;
+//! nothing is copied per hit unless the hit carries an override (then one material is copied,
+//! on the stack, with its Fdr replaced). The same model is the C ABI's (`hall_materials`, a
+//! prepared table, and `hall_hit.material` / `hall_hit.diffuse`), so C and Rust hosts meet the
+//! same contract and the same checks.
+//!
+//! **Validated once, checked per hit.** [`Materials::new`] and [`Lights::new`] reject an invalid
+//! entry (even one no ray would ever reach) with a [`PrepareError`] that names it; settings are
+//! checked when a tracer is built. What can change per hit is checked per hit, by
+//! [`check_hit`], in the tree and in the default occlusion walk alike: t in (0, `t_max`], a finite
+//! point and error bound, normals that can be normalized (and then are), a material index in the
+//! table and a finite, non-negative override.
+
+use crate::color::Rgb;
+use crate::error::{PrepareError, Problem};
+use crate::light::Light;
+use crate::material::Material;
+use crate::offset::Offset;
+use crate::optics::ior;
+use glam::Vec3;
+
+pub use crate::error::RayKind;
+pub use crate::offset::{MAX_COORDINATE, in_range};
+
+/// A ray: `origin + t·direction` for `t` in (0, `t_max`]. The tracer hands the scene rays
+/// with a unit direction, a finite origin, and their place in the tree (`kind`, `depth`), which
+/// a host may use (ray masks, statistics) or ignore.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    /// Where the ray starts, in scene units.
+    pub origin: Vec3,
+    /// Unit direction of travel.
+    pub direction: Vec3,
+    /// The largest distance of interest: infinity for closest-hit queries, the distance to the
+    /// light for shadow rays.
+    pub t_max: f32,
+    /// What the ray is in the tree.
+    pub kind: RayKind,
+    /// Its depth: the primary ray is 0; a shadow ray has the depth of the hit it leaves.
+    pub depth: u32,
+}
+
+impl Ray {
+    /// Returns a primary ray (depth 0) with unbounded `t_max`.
+    #[inline]
+    #[must_use]
+    pub fn new(origin: Vec3, direction: Vec3) -> Self {
+        Self {
+            origin,
+            direction,
+            t_max: f32::INFINITY,
+            kind: RayKind::Primary,
+            depth: 0,
+        }
+    }
+
+    /// Returns a ray of `kind` at `depth` with unbounded `t_max`.
+    #[inline]
+    #[must_use]
+    pub fn child(origin: Vec3, direction: Vec3, kind: RayKind, depth: u32) -> Self {
+        Self {
+            origin,
+            direction,
+            t_max: f32::INFINITY,
+            kind,
+            depth,
+        }
+    }
+
+    /// Returns a shadow ray toward a light at distance `t_max` (infinity for a directional
+    /// light), leaving a hit at `depth`.
+    #[inline]
+    #[must_use]
+    pub fn shadow(origin: Vec3, direction: Vec3, t_max: f32, depth: u32) -> Self {
+        Self {
+            origin,
+            direction,
+            t_max,
+            kind: RayKind::Shadow,
+            depth,
+        }
+    }
+
+    /// Returns the point at distance `t`.
+    #[inline]
+    #[must_use]
+    pub fn at(&self, t: f32) -> Vec3 {
+        self.origin + t * self.direction
+    }
+}
+
+/// What a closest-hit query reports. 64 bytes, with no material in it: the material is named by
+/// its index in the scene's [`Materials`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Distance along the ray, in (0, `t_max`] (a hit at exactly `t_max` is accepted, as
+    /// intersectors such as Embree treat the interval's far end as inclusive).
+    pub t: f32,
+    /// The hit point. Computed from the surface where possible (not only `o + t·d`): the robust
+    /// ray offset assumes it is accurate to a few ulps, or to `error`.
+    pub point: Vec3,
+    /// Geometric normal, pointing to the surface's outside (never flipped toward the ray). Any
+    /// non-zero length: the tracer normalizes it (a normal within 4 ulps of unit length is used
+    /// as given).
+    pub geometric_normal: Vec3,
+    /// Shading normal (interpolated on meshes), also outward, any non-zero length. Equal to the
+    /// geometric normal on analytic shapes.
+    pub shading_normal: Vec3,
+    /// A bound on the absolute error of each component of `point`, in scene units; 0 when the
+    /// host does not know one. [`Offset::Robust`] offsets secondary rays by it (scale invariant
+    /// at every scale). Without one, the tracer derives a bound from the ray ([`derived_error`]),
+    /// right for a point computed as `o + t·d` from a correctly rounded `t` (planes, triangles).
+    /// A host whose `t` loses digits (a sphere's quadratic in f32) should project the point onto
+    /// its surface and give the bound of that computation: for a sphere of centre c and radius
+    /// r, p = c + r·normalize(q − c) is accurate to a few ulps of |c| + r (the example shapes use
+    /// 16 ulps, `16·f32::EPSILON·(max|c| + r)`); from barycentrics, a few ulps of the vertices'
+    /// largest coordinate.
+    pub error: f32,
+    /// The index of the surface's material in [`Scene::materials`].
+    pub material: u32,
+    /// A per-hit diffuse color (linear RGB, each channel finite and ≥ 0) that replaces the
+    /// material's Fdr at this point: a texture lookup, a checkerboard's square. `None` uses the
+    /// material as it is.
+    pub diffuse: Option<Rgb>,
+}
+
+impl Hit {
+    /// Returns a hit of material `material` with no error bound and no override.
+    #[inline]
+    #[must_use]
+    pub fn new(t: f32, point: Vec3, normal: Vec3, material: u32) -> Self {
+        Self {
+            t,
+            point,
+            geometric_normal: normal,
+            shading_normal: normal,
+            error: 0.0,
+            material,
+            diffuse: None,
+        }
+    }
+}
+
+/// A validated material table: every entry passed [`Material::validate`]. Built once per scene;
+/// hits name entries by index.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Materials {
+    list: Box<[Material]>,
+}
+
+impl Materials {
+    /// Validates every material and keeps the table.
+    ///
+    /// # Errors
+    /// The first invalid entry, with its index and [`Problem`], even if no ray would ever hit
+    /// it. A table of more than `u32::MAX` entries is rejected at index `u32::MAX`
+    /// ([`Problem::MaterialId`]).
+    pub fn new(list: impl Into<Vec<Material>>) -> Result<Self, PrepareError> {
+        let list = list.into();
+        if list.len() > u32::MAX as usize {
+            return Err(PrepareError {
+                index: u32::MAX as usize,
+                problem: Problem::MaterialId,
+            });
+        }
+        for (index, m) in list.iter().enumerate() {
+            m.validate().map_err(|e| PrepareError {
+                index,
+                problem: e.into(),
+            })?;
+        }
+        Ok(Self {
+            list: list.into_boxed_slice(),
+        })
+    }
+
+    /// Returns material `id`, or `None` past the end.
+    #[inline]
+    #[must_use]
+    pub fn get(&self, id: u32) -> Option<&Material> {
+        self.list.get(id as usize)
+    }
+
+    /// Returns the number of materials.
+    #[inline]
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.list.len()
+    }
+
+    /// Returns `true` for an empty table.
+    #[inline]
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+
+    /// Returns the materials.
+    #[inline]
+    #[must_use]
+    pub fn as_slice(&self) -> &[Material] {
+        &self.list
+    }
+}
+
+/// A validated light list: every entry passed [`Light::validate`] (finite position, non-zero
+/// finite direction, finite non-negative intensity).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Lights {
+    list: Box<[Light]>,
+}
+
+impl Lights {
+    /// Validates every light and keeps the list.
+    ///
+    /// # Errors
+    /// The first invalid entry, with its index and [`Problem`].
+    pub fn new(list: impl Into<Vec<Light>>) -> Result<Self, PrepareError> {
+        let list = list.into();
+        for (index, l) in list.iter().enumerate() {
+            l.validate()
+                .map_err(|problem| PrepareError { index, problem })?;
+        }
+        Ok(Self {
+            list: list.into_boxed_slice(),
+        })
+    }
+
+    /// Returns the lights.
+    #[inline]
+    #[must_use]
+    pub fn as_slice(&self) -> &[Light] {
+        &self.list
+    }
+}
+
+/// The host's geometry, materials, lights and environment.
+///
+/// Implementations must be consistent: `intersect` returns the closest hit with `t` in
+/// (0, `ray.t_max`], and `occlusion` the transmittance along the same interval. Every answer is
+/// checked ([`check_hit`] for hits): an unusable one ends the trace with
+/// [`TraceError::InvalidHit`](crate::TraceError::InvalidHit), never with a NaN color.
+pub trait Scene {
+    /// Returns the closest hit along `ray` with `0 < t ≤ ray.t_max`, or `None`.
+    fn intersect(&self, ray: &Ray) -> Option<Hit>;
+
+    /// Returns the transmittance of a shadow ray along `ray` (from `0` to `ray.t_max`): white
+    /// when nothing is in the way, black as soon as an opaque surface is hit (the query should
+    /// end there: use an any-hit query where the host has one), and the product of the filters
+    /// of transmissive occluders otherwise. Channels above 1 are taken as 1.
+    ///
+    /// Shadow rays are **not refracted**: a glass sphere casts a shadow filtered by its
+    /// transmission color and interior attenuation, without caustics. The default
+    /// ([`occlusion_by_closest_hit`]) walks the ray with repeated closest-hit queries.
+    ///
+    /// # Errors
+    /// The [`Problem`] with an answer the walk got (a host's own query may return any, or
+    /// [`Problem::Transmittance`]).
+    fn occlusion(&self, ray: &Ray, offset: Offset) -> Result<Rgb, Problem> {
+        occlusion_by_closest_hit(self, ray, offset)
+    }
+
+    /// Returns the material table hits index into.
+    fn materials(&self) -> &Materials;
+
+    /// Returns the lights.
+    fn lights(&self) -> &Lights;
+
+    /// Returns the ambient light Ia (finite, non-negative; checked once per primary ray).
+    fn ambient(&self) -> Rgb {
+        Rgb::BLACK
+    }
+
+    /// Returns the radiance of a ray that leaves the scene in unit direction `direction`
+    /// (finite, non-negative; checked at every use).
+    fn background(&self, direction: Vec3) -> Rgb {
+        let _ = direction;
+        Rgb::BLACK
+    }
+}
+
+/// A hit that passed [`check_hit`]: unit normals, and its material resolved.
+#[derive(Clone, Copy, Debug)]
+pub struct CheckedHit<'m> {
+    /// The hit as the host gave it, with both normals unit length.
+    pub hit: Hit,
+    /// Its material in the table (before any per-hit override).
+    pub material: &'m Material,
+}
+
+impl CheckedHit<'_> {
+    /// Calls `f` with the material at this hit: the table's, or a copy with its Fdr replaced by
+    /// the hit's diffuse override.
+    #[inline]
+    pub fn with_material<T>(&self, f: impl FnOnce(&Material) -> T) -> T {
+        match self.hit.diffuse {
+            None => f(self.material),
+            Some(fdr) => f(&Material {
+                fdr,
+                ..*self.material
+            }),
+        }
+    }
+}
+
+/// The rounding-error count `n` of [`derived_error`]'s γ_n.
+pub const DERIVED_ERROR_ROUNDINGS: u32 = 8;
+
+/// A hit's error bound above this fraction of the magnitudes it was computed from is rejected
+/// ([`Problem::HitErrorBound`]): such a point has lost all but four bits.
+pub const MAX_RELATIVE_ERROR: f32 = 1.0 / 16.0;
+
+/// γ_n = n·u/(1 − n·u) with u = 2^-24, the unit roundoff of f32 (pbrt-v4's `gamma`).
+#[inline]
+#[must_use]
+pub const fn gamma(n: u32) -> f32 {
+    let nu = n as f32 * (f32::EPSILON * 0.5);
+    nu / (1.0 - nu)
+}
+
+/// Returns a bound on the error of each component of a hit point that a host reported without
+/// one, computed as `o + t·d` in f32 from a `t` correct to a few ulps (as planes and triangles
+/// compute it): γ_n·(|o| + |t·d|), largest component, with n = [`DERIVED_ERROR_ROUNDINGS`] (two
+/// roundings of the point, the rest for t). The tracer uses it for hits that carry no bound of
+/// their own (`error` 0), so that secondary rays start off the surface at every scale; having no
+/// absolute floor, it keeps both faces of thin features near the origin (where Wächter &
+/// Binder's ulp offset falls back to a fixed 1/65536).
+///
+/// It does not cover a host whose `t` has lost more digits than that (a sphere's quadratic
+/// solved naively in f32): such a host should project the point onto its surface and give the
+/// bound of that (see [`Hit::error`]). `tests/numerics.rs` measures what is left without: a
+/// naive mirror sphere of radius 1 seen from 50 units shows dark specks on about 5 % of its
+/// pixels (Wächter & Binder's 256 ulps of the point showed fewer, and lost thin features).
+#[inline]
+#[must_use]
+pub fn derived_error(ray: &Ray, hit: &Hit) -> f32 {
+    gamma(DERIVED_ERROR_ROUNDINGS)
+        * (ray.origin.abs() + (hit.t * ray.direction).abs()).max_element()
+}
+
+/// Returns `n` as a unit vector: unchanged when |n|² is within 4 ulps of 1 (so a host's exact
+/// normals are not moved by an ulp), normalized otherwise; `None` when zero or not finite.
+#[inline]
+#[must_use]
+pub fn unit_normal(n: Vec3) -> Option<Vec3> {
+    let l2 = n.length_squared();
+    if (l2 - 1.0).abs() <= 4.0 * f32::EPSILON {
+        Some(n)
+    } else {
+        crate::optics::normalize(n)
+    }
+}
+
+/// Checks a host's hit for the ray `ray` against the table `materials`, the checks of the tree
+/// and of the default occlusion walk alike, and returns it with unit normals, its material, and
+/// an error bound: the host's, or [`derived_error`] when the host gave 0.
+///
+/// # Errors
+/// The first check that fails, in this order: [`Problem::HitDistance`] (t NaN, ≤ 0 or infinite),
+/// [`Problem::HitBeyondTMax`], [`Problem::HitPoint`] (not finite, or a coordinate beyond
+/// [`MAX_COORDINATE`]), [`Problem::HitErrorBound`] (negative, NaN, or above
+/// [`MAX_RELATIVE_ERROR`] of the point's magnitude or of the distance from the ray's origin),
+/// [`Problem::GeometricNormal`], [`Problem::ShadingNormal`], [`Problem::MaterialId`],
+/// [`Problem::DiffuseOverride`].
+#[inline]
+pub fn check_hit<'m>(
+    hit: &Hit,
+    ray: &Ray,
+    materials: &'m Materials,
+) -> Result<CheckedHit<'m>, Problem> {
+    if !(hit.t > 0.0 && hit.t < f32::INFINITY) {
+        return Err(Problem::HitDistance);
+    }
+    if !(hit.t <= ray.t_max) {
+        return Err(Problem::HitBeyondTMax);
+    }
+    if !in_range(hit.point) {
+        return Err(Problem::HitPoint);
+    }
+    let scale = hit
+        .point
+        .abs()
+        .max_element()
+        .max(ray.origin.abs().max_element() + hit.t)
+        .min(MAX_COORDINATE);
+    if !(hit.error >= 0.0 && hit.error <= MAX_RELATIVE_ERROR * scale) {
+        return Err(Problem::HitErrorBound);
+    }
+    let error = if hit.error > 0.0 {
+        hit.error
+    } else {
+        derived_error(ray, hit)
+    };
+    let ng = unit_normal(hit.geometric_normal).ok_or(Problem::GeometricNormal)?;
+    let ns = unit_normal(hit.shading_normal).ok_or(Problem::ShadingNormal)?;
+    let material = materials.get(hit.material).ok_or(Problem::MaterialId)?;
+    if let Some(c) = hit.diffuse
+        && !(c.is_finite() && c.min_channel() >= 0.0)
+    {
+        return Err(Problem::DiffuseOverride);
+    }
+    Ok(CheckedHit {
+        hit: Hit {
+            geometric_normal: ng,
+            shading_normal: ns,
+            error,
+            ..*hit
+        },
+        material,
+    })
+}
+
+/// Checks a transmittance an occlusion query returned: finite and non-negative, channels above
+/// 1 taken as 1.
+///
+/// # Errors
+/// [`Problem::Transmittance`].
+#[inline]
+pub fn check_transmittance(t: Rgb) -> Result<Rgb, Problem> {
+    if t.is_finite() && t.min_channel() >= 0.0 {
+        Ok(t.map(|c| c.min(1.0)))
+    } else {
+        Err(Problem::Transmittance)
+    }
+}
+
+/// At most this many transmissive occluders are crossed by one shadow ray before it is taken
+/// as blocked, so a scene whose `intersect` keeps returning hits cannot hang a shadow query.
+pub const MAX_OCCLUDERS: u32 = 64;
+
+/// Returns the filter a transmissive occluder applies to a shadow ray crossing its surface at
+/// incidence cosine `cos_i`: kst·Fst (black for an opaque material).
+///
+/// The indices are taken as vacuum outside and the material's inside, since a shadow ray does
+/// not track media.
+#[inline]
+#[must_use]
+pub fn shadow_filter(m: &Material, cos_i: f32, entering: bool) -> Rgb {
+    if !m.transmits() {
+        return Rgb::BLACK;
+    }
+    let (a, b) = if entering {
+        (ior::VACUUM, m.ior)
+    } else {
+        (m.ior, ior::VACUUM)
+    };
+    m.fst.transmittance(cos_i, a, b) * m.kst
+}
+
+/// The default occlusion query: walks `ray` with closest-hit queries, ending at the first opaque
+/// hit, multiplying the [`shadow_filter`] of each transmissive crossing and the interior
+/// attenuation Tt between entering and leaving a surface. Every hit is checked as the tree
+/// checks hits ([`check_hit`]). After [`MAX_OCCLUDERS`] crossings the ray counts as blocked.
+///
+/// # Errors
+/// The [`Problem`] of the first hit that fails [`check_hit`].
+pub fn occlusion_by_closest_hit<S: Scene + ?Sized>(
+    scene: &S,
+    ray: &Ray,
+    offset: Offset,
+) -> Result<Rgb, Problem> {
+    let materials = scene.materials();
+    let mut transmittance = Rgb::WHITE;
+    let mut r = *ray;
+    let mut travelled = 0.0f32;
+    let mut entered_at: Option<f32> = None;
+    for _ in 0..MAX_OCCLUDERS {
+        let Some(hit) = scene.intersect(&r) else {
+            return Ok(transmittance);
+        };
+        let checked = check_hit(&hit, &r, materials)?;
+        let hit = &checked.hit;
+        let m = checked.material;
+        if !m.transmits() {
+            return Ok(Rgb::BLACK);
+        }
+        let cos = hit.geometric_normal.dot(r.direction);
+        let entering = cos < 0.0;
+        transmittance *= shadow_filter(m, cos, entering);
+        let here = travelled + hit.t;
+        if entering {
+            entered_at = Some(here);
+        } else if !m.tt.is_none() {
+            let inside = here - entered_at.unwrap_or(travelled);
+            transmittance *= m.tt.eval(inside);
+        }
+        if transmittance.max_channel() <= 0.0 {
+            return Ok(Rgb::BLACK);
+        }
+        let side = if entering {
+            -hit.geometric_normal
+        } else {
+            hit.geometric_normal
+        };
+        let origin = offset.apply(hit.point, side, hit.error);
+        let used = (origin - r.origin).dot(r.direction);
+        travelled += used;
+        r = Ray {
+            origin,
+            t_max: r.t_max - used,
+            ..r
+        };
+        if !(r.t_max > 0.0) {
+            return Ok(transmittance);
+        }
+    }
+    Ok(Rgb::BLACK)
+}

@@ -1,0 +1,212 @@
+//! The tracer's settings ([`Settings`]: depth, ε, offsets, the bottom of the tree, the outside
+//! medium), and what a trace reports ([`Trace`], [`ColorTrace`], [`Counters`]).
+
+use crate::attenuation::Attenuation;
+use crate::color::Rgb;
+use crate::error::{Problem, TraceError};
+use crate::offset::Offset;
+use crate::optics::ior;
+use crate::shading::Terms;
+
+/// No setting of [`Settings::max_depth`] can exceed this.
+pub const MAX_DEPTH_CAP: u32 = 32;
+
+/// A medium a ray can be inside: its index and the attenuation of segments through it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Medium {
+    /// Refractive index.
+    pub ior: f32,
+    /// Attenuation over distance inside it.
+    pub attenuation: Attenuation,
+}
+
+impl Medium {
+    /// Air (index 1.00029), clear.
+    pub const AIR: Self = Self {
+        ior: ior::AIR,
+        attenuation: Attenuation::None,
+    };
+    /// Vacuum (index 1), clear.
+    pub const VACUUM: Self = Self {
+        ior: ior::VACUUM,
+        attenuation: Attenuation::None,
+    };
+}
+
+/// What a branch cut off by the depth limit or by ε returns in place of its subtree.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Bottom {
+    /// Nothing: the cut subtree contributes black (Whitted's choice; biased dark).
+    #[default]
+    Black,
+    /// The scene's background in the branch's direction, as if the ray escaped.
+    Background,
+    /// The scene's ambient light Ia: the model's own estimate of light arriving from anywhere.
+    Ambient,
+}
+
+/// The tracer's settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// The deepest level traced; the primary ray is level 0 (so 0 traces no secondary ray).
+    /// Clamped to [`MAX_DEPTH_CAP`].
+    pub max_depth: u32,
+    /// A branch is traced only if its weight is above zero and at least `epsilon`. 0 traces
+    /// every branch with a non-zero weight.
+    pub epsilon: f32,
+    /// How secondary rays start off a surface.
+    pub offset: Offset,
+    /// What a cut branch returns.
+    pub bottom: Bottom,
+    /// The medium around everything (air by default).
+    pub outside: Medium,
+    /// The most rays one primary ray's tree may cast (primary, shadow, reflected and
+    /// transmitted, counted together): past it, branches are cut as ε cuts them (counted in
+    /// [`Counters::cut_by_budget`] and in [`Counters::cut_weight`]), so no scene can make one
+    /// primary ray take unbounded time. The default, [`DEFAULT_RAY_BUDGET`], is far above what
+    /// the example scenes reach; 0 means no budget.
+    pub ray_budget: u32,
+}
+
+/// The default [`Settings::ray_budget`]: 65,536 rays per primary ray.
+pub const DEFAULT_RAY_BUDGET: u32 = 1 << 16;
+
+impl Default for Settings {
+    /// Depth 12, ε = 1/1024, robust offsets, black at the bottom, air outside, a budget of
+    /// [`DEFAULT_RAY_BUDGET`] rays per primary ray.
+    fn default() -> Self {
+        Self {
+            max_depth: 12,
+            epsilon: 1.0 / 1024.0,
+            offset: Offset::Robust,
+            bottom: Bottom::Black,
+            outside: Medium::AIR,
+            ray_budget: DEFAULT_RAY_BUDGET,
+        }
+    }
+}
+
+impl Settings {
+    /// Checks the settings, as [`Tracer::new`](crate::Tracer::new) does once.
+    ///
+    /// # Errors
+    /// [`TraceError::InvalidSettings`] with [`Problem::Epsilon`], [`Problem::FixedOffset`] (a
+    /// fixed offset negative, NaN or beyond [`MAX_COORDINATE`](crate::offset::MAX_COORDINATE)),
+    /// [`Problem::OutsideIndex`] or [`Problem::OutsideAttenuation`].
+    pub fn validate(&self) -> Result<(), TraceError> {
+        let bad = |p| Err(TraceError::InvalidSettings(p));
+        if !(self.epsilon >= 0.0 && self.epsilon.is_finite()) {
+            return bad(Problem::Epsilon);
+        }
+        if let Offset::Fixed(e) = self.offset
+            && !(0.0..=crate::offset::MAX_COORDINATE).contains(&e)
+        {
+            return bad(Problem::FixedOffset);
+        }
+        if !crate::optics::valid_index(self.outside.ior) {
+            return bad(Problem::OutsideIndex);
+        }
+        if let Attenuation::Exponential(c) | Attenuation::Glassner(c) = self.outside.attenuation
+            && !(c.is_finite() && c.min_channel() >= 0.0)
+        {
+            return bad(Problem::OutsideAttenuation);
+        }
+        Ok(())
+    }
+}
+
+/// What one trace did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Counters {
+    /// Primary rays cast.
+    pub primary: u64,
+    /// Shadow rays cast.
+    pub shadow: u64,
+    /// Reflected rays cast.
+    pub reflection: u64,
+    /// Transmitted rays cast.
+    pub transmission: u64,
+    /// Tree nodes: rays that hit a surface and were shaded.
+    pub nodes: u64,
+    /// The deepest level of any ray cast (the primary ray is 0).
+    pub deepest: u32,
+    /// Branches not traced because their weight was below ε.
+    pub cut_by_epsilon: u64,
+    /// Branches not traced because of the depth limit.
+    pub cut_by_depth: u64,
+    /// Branches not traced because the primary ray's tree had used its ray budget.
+    pub cut_by_budget: u64,
+    /// The sum over cut branches of their weight (largest channel): the color lost to cutting is
+    /// at most this times the largest radiance a branch can return.
+    pub cut_weight: f64,
+}
+
+impl Counters {
+    /// Returns all rays cast: primary, shadow, reflected and transmitted.
+    #[must_use]
+    pub fn rays(&self) -> u64 {
+        self.primary + self.shadow + self.reflection + self.transmission
+    }
+
+    /// Adds `o` into `self` (sums; the deepest level is the maximum).
+    pub fn add(&mut self, o: &Counters) {
+        self.primary += o.primary;
+        self.shadow += o.shadow;
+        self.reflection += o.reflection;
+        self.transmission += o.transmission;
+        self.nodes += o.nodes;
+        self.deepest = self.deepest.max(o.deepest);
+        self.cut_by_epsilon += o.cut_by_epsilon;
+        self.cut_by_depth += o.cut_by_depth;
+        self.cut_by_budget += o.cut_by_budget;
+        self.cut_weight += o.cut_weight;
+    }
+}
+
+/// What the primary ray hit: the first-hit outputs (AOVs) a compositor wants beside the
+/// color.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FirstHit {
+    /// Distance along the primary ray (its direction normalized).
+    pub t: f32,
+    /// The hit point.
+    pub point: glam::Vec3,
+    /// The unit shading normal, outward (as the host gave it, normalized; not flipped toward
+    /// the viewer).
+    pub normal: glam::Vec3,
+    /// The material's index in the scene's table.
+    pub material: u32,
+}
+
+/// The result of tracing one ray.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Trace {
+    /// The ray's color: `terms.total() + background`.
+    pub color: Rgb,
+    /// The six terms summed over the whole tree, each node's weighted by its path. The local
+    /// terms of every node go to their own kind; what escaped or cut branches return goes to
+    /// the specular reflection or transmission from other surfaces, by the kind of the ray that
+    /// brought it.
+    pub terms: Terms,
+    /// The six terms of the equation at the first hit: its own light and ambient terms, and the
+    /// whole reflected and transmitted subtrees as the two from-other-surfaces terms. Also sums
+    /// to `color − background`.
+    pub first_hit: Terms,
+    /// The background seen directly by a primary ray that hit nothing.
+    pub background: Rgb,
+    /// What the primary ray hit (`None`: it escaped).
+    pub first: Option<FirstHit>,
+    /// What the trace did.
+    pub counters: Counters,
+}
+
+/// The result of [`Tracer::trace_color`](crate::Tracer::trace_color): a ray's color without the per-term breakdowns.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ColorTrace {
+    /// The ray's color, identical to [`Trace::color`].
+    pub color: Rgb,
+    /// What the primary ray hit, identical to [`Trace::first`].
+    pub first: Option<FirstHit>,
+    /// What the trace did, identical to [`Trace::counters`].
+    pub counters: Counters,
+}

@@ -1,0 +1,156 @@
+//! The shading step of the tree, pluggable: the [`Shader`] trait, the Hall & Greenberg shader
+//! ([`HallShader`], the default) and Phong highlights in Whitted's tree ([`PhongShader`]).
+//!
+//! **A host's own shader.** Implement [`Shader`] on a type that holds whatever parameters it
+//! needs (a tone, a table of its own keyed by material index: `ShadingGeometry` and the
+//! [`Material`] are what the tracer passes), and build the tracer with
+//! [`Tracer::with_shader`](crate::Tracer::with_shader); the tracer is generic over it (static
+//! dispatch), and calls it from every thread that traces, hence `Sync`.
+
+use crate::color::Rgb;
+use crate::light::LightSample;
+use crate::material::Material;
+use crate::optics::{reflect, refract};
+use crate::shading::{self, LightTerms, PowerMethod, ShadingGeometry};
+
+/// The shading step of the tree, pluggable. Every method takes the geometry with N facing the
+/// viewer ([`ShadingGeometry`]); a shader must return finite, non-negative colors for finite
+/// input.
+pub trait Shader: Sync {
+    /// Returns one light's direct terms for `light.intensity`. They must scale linearly with
+    /// the intensity, channel by channel: the tracer shades with the unshadowed intensity, casts
+    /// the shadow ray only when some term is non-zero, and multiplies the terms by the shadow
+    /// transmittance.
+    fn light_terms(&self, m: &Material, g: &ShadingGeometry, light: &LightSample) -> LightTerms;
+    /// Returns the ambient term for ambient light `ia`.
+    fn ambient(&self, m: &Material, g: &ShadingGeometry, ia: Rgb) -> Rgb;
+    /// Returns the weight of the reflected ray (black: no reflected ray is traced).
+    fn reflection_weight(&self, m: &Material, g: &ShadingGeometry) -> Rgb;
+    /// Returns the weight of the transmitted ray (black: no transmitted ray is traced).
+    fn transmission_weight(&self, m: &Material, g: &ShadingGeometry) -> Rgb;
+    /// Returns both weights and the refracted direction about `g.n`, as the tracer uses them.
+    /// The default calls the two methods above and [`refract`]; a shader may compute them
+    /// together (the Hall shader refracts once and shares its Fresnel evaluation).
+    #[inline]
+    fn ray_weights(&self, m: &Material, g: &ShadingGeometry) -> shading::RayWeights {
+        let transmission = self.transmission_weight(m, g);
+        shading::RayWeights {
+            reflection: self.reflection_weight(m, g),
+            transmission,
+            refracted: if transmission.is_black() {
+                None
+            } else {
+                refract(g.v, g.n, g.eta_v, g.eta_t)
+            },
+        }
+    }
+}
+
+/// The Hall & Greenberg shader: the crate's [`shading`] functions, as the material chooses its
+/// Fresnel factors and lobes, with the highlight exponent taken by `power`.
+///
+/// `HallShader::default()` (also [`HallShader::POWF`]) is what [`Tracer::new`](crate::Tracer::new) uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct HallShader {
+    /// How (N·H)^n and (−N·H')^n' are computed: an approximation of the one model, chosen per
+    /// tracer rather than per material. [`PowerMethod::Powf`] by default.
+    pub power: PowerMethod,
+}
+
+impl HallShader {
+    /// The default shader: exponents by `powf`.
+    pub const POWF: Self = Self {
+        power: PowerMethod::Powf,
+    };
+
+    /// Returns the shader with the given power method.
+    #[must_use]
+    pub const fn with_power(power: PowerMethod) -> Self {
+        Self { power }
+    }
+}
+
+impl Shader for HallShader {
+    #[inline]
+    fn light_terms(&self, m: &Material, g: &ShadingGeometry, light: &LightSample) -> LightTerms {
+        shading::light_terms_with(m, g, light, self.power)
+    }
+    #[inline]
+    fn ambient(&self, m: &Material, _g: &ShadingGeometry, ia: Rgb) -> Rgb {
+        shading::ambient(m, ia)
+    }
+    #[inline]
+    fn reflection_weight(&self, m: &Material, g: &ShadingGeometry) -> Rgb {
+        shading::reflection_weight(m, g)
+    }
+    #[inline]
+    fn transmission_weight(&self, m: &Material, g: &ShadingGeometry) -> Rgb {
+        shading::transmission_weight(m, g)
+    }
+    #[inline]
+    fn ray_weights(&self, m: &Material, g: &ShadingGeometry) -> shading::RayWeights {
+        shading::ray_weights(m, g)
+    }
+}
+
+/// The lecture's assignment equation (Phong highlights in Whitted's tree):
+/// I = ks Σ IL Cs cos^n φ + kd Σ IL Cd cos θ + ks Ir Cs + kt It Ct + kd Ia Cd.
+///
+/// Cs and Ct are the material's Fsr and Fst taken at normal incidence (so a constant Fresnel is
+/// its color, a dielectric its F0 and 1 − F0): no angle dependence. The lobe is always Phong's
+/// (R·V)^n, the transmitted highlight the Phong-like (T·L)^n'. Under total internal reflection
+/// the transmitted share joins the reflected ray, as in the Hall shader.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PhongShader;
+
+impl PhongShader {
+    fn cs(m: &Material, g: &ShadingGeometry) -> Rgb {
+        m.fsr.reflectance(1.0, g.eta_v, g.eta_t)
+    }
+    fn ct(m: &Material, g: &ShadingGeometry) -> Rgb {
+        m.fst.transmittance(1.0, g.eta_v, g.eta_t)
+    }
+}
+
+impl Shader for PhongShader {
+    fn light_terms(&self, m: &Material, g: &ShadingGeometry, light: &LightSample) -> LightTerms {
+        let mut out = LightTerms::default();
+        let nl = g.n.dot(light.l);
+        if nl > 0.0 {
+            if m.diffuse() {
+                out.diffuse = light.intensity * m.fdr * (m.kdr * nl.min(1.0));
+            }
+            if m.reflects() {
+                let lobe = shading::specular_power(reflect(light.l, g.n).dot(g.v), m.n);
+                out.specular_reflection = light.intensity * Self::cs(m, g) * (m.ksr * lobe);
+            }
+        } else if nl < 0.0
+            && m.transmits()
+            && let Some(t) = refract(g.v, g.n, g.eta_v, g.eta_t)
+        {
+            let lobe = shading::specular_power(t.dot(light.l), m.n_t);
+            out.specular_transmission = light.intensity * Self::ct(m, g) * (m.kst * lobe);
+        }
+        out
+    }
+    fn ambient(&self, m: &Material, _g: &ShadingGeometry, ia: Rgb) -> Rgb {
+        shading::ambient(m, ia)
+    }
+    fn reflection_weight(&self, m: &Material, g: &ShadingGeometry) -> Rgb {
+        let mut w = if m.reflects() {
+            Self::cs(m, g) * m.ksr
+        } else {
+            Rgb::BLACK
+        };
+        if m.transmits() && refract(g.v, g.n, g.eta_v, g.eta_t).is_none() {
+            w += Self::ct(m, g) * m.kst;
+        }
+        w
+    }
+    fn transmission_weight(&self, m: &Material, g: &ShadingGeometry) -> Rgb {
+        if !m.transmits() || refract(g.v, g.n, g.eta_v, g.eta_t).is_none() {
+            return Rgb::BLACK;
+        }
+        Self::ct(m, g) * m.kst
+    }
+}

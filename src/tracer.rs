@@ -1,0 +1,795 @@
+//! The ray-tree evaluator: Whitted's (1980) tree with Hall's shading at every node.
+//!
+//! A host implements [`Scene`] over its own geometry (a BVH, Embree, anything): closest-hit
+//! queries and occlusion queries for shadow rays. [`Tracer`] evaluates the tree of one ray:
+//! at each hit a shadow ray per light, the reflected ray and the transmitted ray, each weighted
+//! by its coefficient and Fresnel factor and attenuated over its length; it stops at a maximum
+//! depth or when a branch's weight falls below ε. The shading step is the [`Shader`] trait:
+//! [`HallShader`] is the default, [`PhongShader`] Phong highlights in Whitted's tree.
+//!
+//! **Depth.** The primary ray is depth 0; a ray spawned at a hit of a depth-d ray has depth
+//! d + 1 and is traced only while d + 1 ≤ `max_depth`. No setting can exceed
+//! [`MAX_DEPTH_CAP`], so no host setting exhausts the stack (the tree recurses once per level).
+//!
+//! **ε termination.** A branch is traced only if its weight (the largest channel of the product
+//! of the weights along its path, including the attenuation of every segment already travelled,
+//! but not of the segment it is about to travel, whose length is not known yet) is above zero
+//! and at least ε. A cut
+//! branch returns the [`Bottom`] answer instead. Each cut branch loses at most its weight times
+//! the largest radiance a branch can return in the scene, L_max, so a tree cut at ε differs from
+//! the full tree by at most the sum of the cut weights times L_max; [`Counters::cut_weight`]
+//! reports that sum, and each term of it is below ε. When every material conserves energy
+//! (kdr + ksr ≤ 1, kst ≤ 1, colors ≤ 1, reflected plus transmitted weight ≤ 1), one node adds at
+//! most L_local = Σj Ilj + Ia (largest channels) and passes on at most what its children return,
+//! so over at most `max_depth + 1` levels ending in the background,
+//! L_max ≤ (max_depth + 1) · L_local + max background. `tests/trace.rs` checks this bound pixel by
+//! pixel.
+//!
+//! **Media.** The tracer keeps the list of media a ray is inside (the outside medium at the
+//! bottom, air by default). A ray entering a transmissive surface adds the material's inside
+//! (its index and its Tt attenuation); leaving it drops it. So a ray leaving a medium sees the
+//! indices swapped, and nested dielectrics (a glass in water) see the right pair, at any nesting
+//! the depth cap allows: no medium is ever dropped.
+//!
+//! **Attenuation.** Each segment is attenuated by the medium it travels through over its length
+//! (the material's Tt inside it, the outside medium's attenuation outside); a reflected segment
+//! leaving a surface on its outside is also attenuated by that material's Tr.
+//!
+//! **Work follows need.** No shadow ray toward a light that could not contribute (behind an
+//! opaque surface, or when the material has no term that light would feed), no reflected ray
+//! when the reflected weight is zero, no transmitted ray for a material that cannot transmit or
+//! under total internal reflection, and no term evaluated whose coefficient is zero. A host
+//! that writes no render passes calls [`Tracer::trace_color`], which skips the six-term
+//! breakdowns and returns the same color bit for bit.
+//!
+//! **Cost.** The evaluator allocates nothing per ray (unless a tree is being recorded), uses
+//! static dispatch throughout, and is `Sync`: one tracer can serve every thread.
+
+use crate::attenuation::Attenuation;
+use crate::color::Rgb;
+use crate::error::{Problem, RayKind, TraceError};
+use crate::material::Material;
+use crate::optics::{reflect, refract};
+use crate::record::{Outcome, Recorder, TreeNode};
+use crate::scene::{CheckedHit, Ray, Scene, check_hit, check_transmittance};
+use crate::settings::{
+    Bottom, ColorTrace, Counters, FirstHit, MAX_DEPTH_CAP, Medium, Settings, Trace,
+};
+use crate::shader::{HallShader, PhongShader, Shader};
+use crate::shading::{LightTerms, ShadingGeometry, Terms};
+use glam::Vec3;
+
+/// Shadow rays to a point light stop this fraction short of it, so a light placed on a surface
+/// is not shadowed by that surface.
+pub const SHADOW_EPSILON: f32 = 1e-4;
+
+/// Where a node sits relative to the root, for [`Trace::first_hit`].
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Branch {
+    Root,
+    Reflected,
+    Transmitted,
+}
+
+/// The media a ray is inside, innermost first, as a list threaded through the tracer's stack
+/// frames: a transmitted ray entering a medium gets a new head that points at its parent's list;
+/// one leaving a medium uses its parent's tail. Nothing is copied or allocated but the new head,
+/// and no medium is ever dropped: each entry is one level of the tree, so the depth cap bounds
+/// the list.
+#[derive(Clone, Copy)]
+struct Media<'a> {
+    top: Medium,
+    below: Option<&'a Media<'a>>,
+}
+
+impl<'a> Media<'a> {
+    fn new(outside: Medium) -> Self {
+        Self {
+            top: outside,
+            below: None,
+        }
+    }
+    fn top(&self) -> &Medium {
+        &self.top
+    }
+    /// The medium a ray leaving the top one enters (the outside medium stays when it is the
+    /// only one: a ray leaving a surface it never entered).
+    fn below_top(&self) -> &Medium {
+        self.below.map_or(&self.top, |b| &b.top)
+    }
+    fn pushed(&'a self, m: Medium) -> Self {
+        Self {
+            top: m,
+            below: Some(self),
+        }
+    }
+    fn popped(&'a self) -> &'a Self {
+        self.below.unwrap_or(self)
+    }
+}
+
+/// What a trace adds up, and the first problem it met.
+struct Acc {
+    color: Rgb,
+    /// Whether to keep the per-term breakdowns (`terms`, `first_hit`, `background`):
+    /// [`Tracer::trace`] does, [`Tracer::trace_color`] does not.
+    passes: bool,
+    terms: Terms,
+    first_hit: Terms,
+    background: Rgb,
+    counters: Counters,
+    first: Option<FirstHit>,
+    error: Option<TraceError>,
+}
+
+impl Acc {
+    fn new(passes: bool) -> Self {
+        Self {
+            color: Rgb::BLACK,
+            passes,
+            terms: Terms::default(),
+            first_hit: Terms::default(),
+            background: Rgb::BLACK,
+            counters: Counters::default(),
+            first: None,
+            error: None,
+        }
+    }
+
+    /// Keeps the first problem a scene's answer had.
+    #[cold]
+    fn fail(&mut self, problem: Problem, kind: RayKind, depth: u32) {
+        if self.error.is_none() {
+            self.error = Some(TraceError::InvalidHit {
+                problem,
+                kind,
+                depth,
+            });
+        }
+    }
+
+    /// Adds radiance `c` brought back by a ray of `kind` that did not hit (escaped or cut).
+    fn add_leaf(&mut self, kind: RayKind, branch: Branch, c: Rgb) {
+        self.color += c;
+        if !self.passes {
+            return;
+        }
+        match kind {
+            RayKind::Primary => self.background += c,
+            RayKind::Reflection => self.terms.specular_reflection_surfaces += c,
+            RayKind::Transmission | RayKind::Shadow => {
+                self.terms.specular_transmission_surfaces += c;
+            }
+        }
+        match branch {
+            Branch::Root => {}
+            Branch::Reflected => self.first_hit.specular_reflection_surfaces += c,
+            Branch::Transmitted => self.first_hit.specular_transmission_surfaces += c,
+        }
+    }
+
+    /// Adds a node's local terms, already weighted by its path.
+    fn add_local(&mut self, branch: Branch, weighted: &Terms) {
+        let lc = weighted.total();
+        self.color += lc;
+        if self.passes {
+            self.terms.accumulate(weighted);
+            match branch {
+                Branch::Root => self.first_hit.accumulate(weighted),
+                Branch::Reflected => self.first_hit.specular_reflection_surfaces += lc,
+                Branch::Transmitted => self.first_hit.specular_transmission_surfaces += lc,
+            }
+        }
+    }
+}
+
+/// What stays the same for every node of one primary ray's tree.
+struct Ctx<'s, S: ?Sized> {
+    scene: &'s S,
+    /// The scene's ambient light, checked once per primary ray.
+    ambient: Rgb,
+}
+
+/// The shading frame at a hit: normals facing the viewer and the two indices.
+struct Frame {
+    g: ShadingGeometry,
+    /// The unit geometric normal on the viewer's side.
+    ng: Vec3,
+    /// Whether the ray enters the surface (hits its outside).
+    entering: bool,
+    p: Vec3,
+    error: f32,
+}
+
+/// The ray-tree evaluator, generic over the shader (static dispatch).
+///
+/// Built once from validated [`Settings`]; `Sync`, so one tracer serves every thread. It
+/// borrows the scene for each trace: the scene's material table and lights were validated when
+/// they were built ([`Materials::new`](crate::Materials::new),
+/// [`Lights::new`](crate::Lights::new)), so per hit only the hit itself is checked.
+///
+/// ```
+/// use hall::shapes::default_scene;
+/// use hall::{Settings, Tracer};
+///
+/// let (scene, camera) = default_scene(1.0);
+/// let tracer = Tracer::new(Settings::default())?;
+/// let (origin, dir) = camera.ray(320.0, 240.0, 640, 480);
+/// let t = tracer.trace(&scene, origin, dir)?;
+/// assert!(t.color.is_finite() && t.counters.rays() > 1);
+/// // The color alone, bit for bit the same, without the six-term breakdowns.
+/// assert_eq!(tracer.trace_color(&scene, origin, dir)?.color, t.color);
+/// # Ok::<(), hall::TraceError>(())
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct Tracer<Sh: Shader = HallShader> {
+    settings: Settings,
+    shader: Sh,
+}
+
+impl Tracer<HallShader> {
+    /// Returns a tracer with the Hall shader.
+    ///
+    /// # Errors
+    /// As [`Settings::validate`]. `max_depth` above [`MAX_DEPTH_CAP`] is clamped, not an error.
+    pub fn new(settings: Settings) -> Result<Self, TraceError> {
+        Self::with_shader(settings, HallShader::POWF)
+    }
+}
+
+impl Tracer<PhongShader> {
+    /// Returns a tracer with Phong highlights ([`PhongShader`]).
+    ///
+    /// # Errors
+    /// As [`Settings::validate`].
+    pub fn phong(settings: Settings) -> Result<Self, TraceError> {
+        Self::with_shader(settings, PhongShader)
+    }
+}
+
+impl<Sh: Shader> Tracer<Sh> {
+    /// Returns a tracer with the given shader.
+    ///
+    /// # Errors
+    /// As [`Settings::validate`]. `max_depth` above [`MAX_DEPTH_CAP`] is clamped, not an error.
+    pub fn with_shader(mut settings: Settings, shader: Sh) -> Result<Self, TraceError> {
+        settings.validate()?;
+        settings.max_depth = settings.max_depth.min(MAX_DEPTH_CAP);
+        Ok(Self { settings, shader })
+    }
+
+    /// Returns the settings in force (after clamping).
+    #[must_use]
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// Returns the shader.
+    #[must_use]
+    pub fn shader(&self) -> &Sh {
+        &self.shader
+    }
+
+    /// Traces the tree of the primary ray from `origin` in `direction` (normalized here).
+    ///
+    /// # Errors
+    /// [`TraceError::InvalidRay`] for a non-finite origin or a zero or non-finite direction,
+    /// and [`TraceError::InvalidScene`] for an unusable ambient light (nothing is traced);
+    /// [`TraceError::InvalidHit`] when the scene answered a query with an unusable hit,
+    /// background or transmittance (that branch is treated as a miss, or as blocked, the rest
+    /// of the tree is traced, but no color is returned): the problem, and the kind and depth of
+    /// the first ray that met one.
+    pub fn trace<S: Scene + ?Sized>(
+        &self,
+        scene: &S,
+        origin: Vec3,
+        direction: Vec3,
+    ) -> Result<Trace, TraceError> {
+        self.trace_with(scene, origin, direction, &mut crate::record::NoRecord)
+    }
+
+    /// As [`Tracer::trace`], also recording the tree of the ray into `recorder` (for example a
+    /// [`RayTree`](crate::record::RayTree)).
+    ///
+    /// # Errors
+    /// As [`Tracer::trace`].
+    pub fn trace_with<S: Scene + ?Sized, R: Recorder>(
+        &self,
+        scene: &S,
+        origin: Vec3,
+        direction: Vec3,
+        recorder: &mut R,
+    ) -> Result<Trace, TraceError> {
+        let acc = self.run(scene, origin, direction, true, recorder)?;
+        Ok(Trace {
+            color: acc.color,
+            terms: acc.terms,
+            first_hit: acc.first_hit,
+            background: acc.background,
+            first: acc.first,
+            counters: acc.counters,
+        })
+    }
+
+    /// Traces the tree of the primary ray from `origin` in `direction` (normalized here) for
+    /// its color alone: the same tree, the same rays and the same color, bit for bit, as
+    /// [`Tracer::trace`], without the six-term breakdowns ([`Trace::terms`],
+    /// [`Trace::first_hit`]). For a host that writes no render passes.
+    ///
+    /// # Errors
+    /// As [`Tracer::trace`].
+    pub fn trace_color<S: Scene + ?Sized>(
+        &self,
+        scene: &S,
+        origin: Vec3,
+        direction: Vec3,
+    ) -> Result<ColorTrace, TraceError> {
+        let acc = self.run(
+            scene,
+            origin,
+            direction,
+            false,
+            &mut crate::record::NoRecord,
+        )?;
+        Ok(ColorTrace {
+            color: acc.color,
+            first: acc.first,
+            counters: acc.counters,
+        })
+    }
+
+    #[inline]
+    fn run<S: Scene + ?Sized, R: Recorder>(
+        &self,
+        scene: &S,
+        origin: Vec3,
+        direction: Vec3,
+        passes: bool,
+        recorder: &mut R,
+    ) -> Result<Acc, TraceError> {
+        if !crate::offset::in_range(origin) {
+            return Err(TraceError::InvalidRay(Problem::RayOrigin));
+        }
+        let Some(direction) = crate::optics::normalize(direction) else {
+            return Err(TraceError::InvalidRay(Problem::RayDirection));
+        };
+        let ambient = scene.ambient();
+        if !(ambient.is_finite() && ambient.min_channel() >= 0.0) {
+            return Err(TraceError::InvalidScene(Problem::Ambient));
+        }
+        let ctx = Ctx { scene, ambient };
+        let mut acc = Acc::new(passes);
+        let node = Node {
+            ray: Ray::new(origin, direction),
+            kind: RayKind::Primary,
+            depth: 0,
+            weight: Rgb::WHITE,
+            extra: Attenuation::None,
+            media: &Media::new(self.settings.outside),
+            branch: Branch::Root,
+            parent: None,
+        };
+        self.trace_node(&ctx, &node, &mut acc, recorder);
+        match acc.error {
+            Some(e) => Err(e),
+            None => Ok(acc),
+        }
+    }
+
+    /// Returns the scene's background in `dir`, checked (black, and the problem kept, when it
+    /// is negative or not finite).
+    #[inline]
+    fn background<S: Scene + ?Sized>(
+        &self,
+        ctx: &Ctx<'_, S>,
+        dir: Vec3,
+        node: &Node,
+        acc: &mut Acc,
+    ) -> Rgb {
+        let c = ctx.scene.background(dir);
+        if c.is_finite() && c.min_channel() >= 0.0 {
+            c
+        } else {
+            acc.fail(Problem::Background, node.kind, node.depth);
+            Rgb::BLACK
+        }
+    }
+
+    /// Returns what a cut branch returns (before its weight).
+    fn bottom<S: Scene + ?Sized>(&self, ctx: &Ctx<'_, S>, node: &Node, acc: &mut Acc) -> Rgb {
+        match self.settings.bottom {
+            Bottom::Black => Rgb::BLACK,
+            Bottom::Background => self.background(ctx, node.ray.direction, node, acc),
+            Bottom::Ambient => ctx.ambient,
+        }
+    }
+
+    /// One node: the ray's closest hit, then the shading frame, direct light, and the reflected
+    /// and transmitted children.
+    fn trace_node<S: Scene + ?Sized, R: Recorder>(
+        &self,
+        ctx: &Ctx<'_, S>,
+        node: &Node,
+        acc: &mut Acc,
+        rec: &mut R,
+    ) {
+        let c = &mut acc.counters;
+        match node.kind {
+            RayKind::Primary => c.primary += 1,
+            RayKind::Reflection => c.reflection += 1,
+            RayKind::Transmission | RayKind::Shadow => c.transmission += 1,
+        }
+        c.deepest = c.deepest.max(node.depth);
+        let ray = &node.ray;
+        let id = if R::ENABLED {
+            rec.push(
+                node.parent,
+                TreeNode::new(
+                    node.kind,
+                    node.depth,
+                    node.weight,
+                    ray.origin,
+                    ray.direction,
+                ),
+            )
+        } else {
+            0
+        };
+
+        let materials = ctx.scene.materials();
+        let checked = match ctx
+            .scene
+            .intersect(ray)
+            .map(|h| check_hit(&h, ray, materials))
+        {
+            Some(Ok(h)) => Some(h),
+            Some(Err(p)) => {
+                acc.fail(p, node.kind, node.depth);
+                None
+            }
+            None => None,
+        };
+        let Some(checked) = checked else {
+            let l = self.background(ctx, ray.direction, node, acc)
+                * node.segment_attenuation(f32::INFINITY);
+            acc.add_leaf(node.kind, node.branch, node.weight * l);
+            if R::ENABLED {
+                rec.update(id, |n| {
+                    n.outcome = Outcome::Miss;
+                    n.returned = l;
+                });
+            }
+            return;
+        };
+        acc.counters.nodes += 1;
+        let hit = &checked.hit;
+        if node.kind == RayKind::Primary {
+            acc.first = Some(FirstHit {
+                t: hit.t,
+                point: hit.point,
+                normal: hit.shading_normal,
+                material: hit.material,
+            });
+        }
+
+        // Attenuation along the segment that ends here.
+        let w = node.weight * node.segment_attenuation(hit.t);
+
+        // The material at this point: the table's, or (with a per-hit diffuse color) a copy on
+        // the stack with its Fdr replaced.
+        let overridden;
+        let m = match hit.diffuse {
+            None => checked.material,
+            Some(fdr) => {
+                overridden = Material {
+                    fdr,
+                    ..*checked.material
+                };
+                &overridden
+            }
+        };
+        let f = Self::frame(&checked, m, node);
+        let local = self.direct_light(ctx, m, &f, node, acc);
+        acc.add_local(node.branch, &local.scaled(w));
+        if R::ENABLED {
+            rec.update(id, |t| {
+                t.outcome = Outcome::Hit;
+                t.point = Some(f.p);
+                t.distance = hit.t;
+                t.weight = w;
+                t.local = local;
+            });
+        }
+        self.children(ctx, m, &f, node, w, id, acc, rec);
+    }
+
+    /// The shading frame: normals on the viewer's side (a shading normal facing away from the
+    /// viewer is bent toward it), and the indices on the viewer's and the far side.
+    #[inline]
+    fn frame(checked: &CheckedHit<'_>, m: &Material, node: &Node) -> Frame {
+        let hit = &checked.hit;
+        let v = -node.ray.direction;
+        let entering = hit.geometric_normal.dot(node.ray.direction) < 0.0;
+        let ng = if entering {
+            hit.geometric_normal
+        } else {
+            -hit.geometric_normal
+        };
+        let mut n = if entering {
+            hit.shading_normal
+        } else {
+            -hit.shading_normal
+        };
+        if !(n.dot(v) > 0.0) {
+            // An interpolated normal facing away from the viewer (near a mesh's silhouette):
+            // bend it toward the viewer just past the horizon, continuous with the normals
+            // that face the viewer, rather than black facets or a jump to the flat normal.
+            n = keep_on_viewer_side(n, v).unwrap_or(ng);
+        }
+        let (eta_v, eta_t) = if entering {
+            (node.media.top().ior, m.ior)
+        } else {
+            (m.ior, node.media.below_top().ior)
+        };
+        Frame {
+            g: ShadingGeometry { n, v, eta_v, eta_t },
+            ng,
+            entering,
+            p: hit.point,
+            error: hit.error,
+        }
+    }
+
+    /// The local terms: ambient, and one shadow ray per light that could contribute.
+    fn direct_light<S: Scene + ?Sized>(
+        &self,
+        ctx: &Ctx<'_, S>,
+        m: &Material,
+        f: &Frame,
+        node: &Node,
+        acc: &mut Acc,
+    ) -> Terms {
+        let g = &f.g;
+        let mut local = Terms {
+            ambient: self.shader.ambient(m, g, ctx.ambient),
+            ..Default::default()
+        };
+        let lit_front = m.diffuse() || m.reflects();
+        let lit_back = m.transmits();
+        for light in ctx.scene.lights().as_slice() {
+            let Some(s) = light.sample(f.p) else { continue };
+            let nl = g.n.dot(s.l);
+            if !((nl > 0.0 && lit_front) || (nl < 0.0 && lit_back)) || s.intensity.is_black() {
+                continue;
+            }
+            // Shade unshadowed first: a light whose terms are all zero here (outside the
+            // transmitted lobe's cone, a highlight that underflows) needs no shadow ray. Light
+            // terms are linear in the intensity (the Shader contract), so the transmittance
+            // scales them afterwards.
+            let lt = self.shader.light_terms(m, g, &s);
+            if lt.specular_reflection.is_black()
+                && lt.specular_transmission.is_black()
+                && lt.diffuse.is_black()
+            {
+                continue;
+            }
+            let side = if f.ng.dot(s.l) >= 0.0 { f.ng } else { -f.ng };
+            let origin = self.settings.offset.apply(f.p, side, f.error);
+            let t_max = if s.distance.is_finite() {
+                (s.distance - (origin - f.p).dot(s.l)) * (1.0 - SHADOW_EPSILON)
+            } else {
+                f32::INFINITY
+            };
+            // A light closer to the surface than the offset origin (a large fixed offset, a
+            // light on the surface) has nothing in between that the offset does not skip: it is
+            // visible, with no query (and no ray with a negative t_max reaches the host).
+            let vis = if !(t_max > 0.0) {
+                Ok(Rgb::WHITE)
+            } else {
+                acc.counters.shadow += 1;
+                let shadow = Ray::shadow(origin, s.l, t_max, node.depth);
+                ctx.scene
+                    .occlusion(&shadow, self.settings.offset)
+                    .and_then(check_transmittance)
+            };
+            let vis = match vis {
+                Ok(vis) => vis,
+                Err(p) => {
+                    acc.fail(p, RayKind::Shadow, node.depth);
+                    Rgb::BLACK
+                }
+            };
+            if vis.is_black() {
+                continue;
+            }
+            let lt = LightTerms {
+                specular_reflection: lt.specular_reflection * vis,
+                specular_transmission: lt.specular_transmission * vis,
+                diffuse: lt.diffuse * vis,
+            };
+            local.specular_reflection_lights += lt.specular_reflection;
+            local.specular_transmission_lights += lt.specular_transmission;
+            local.diffuse_lights += lt.diffuse;
+        }
+        local
+    }
+
+    /// The reflected child (mirrored about the shading normal, or the geometric one when that
+    /// would send it below the surface) and the transmitted child (refracted, with the media
+    /// list updated), each traced unless its weight is zero.
+    #[allow(clippy::too_many_arguments)]
+    fn children<S: Scene + ?Sized, R: Recorder>(
+        &self,
+        ctx: &Ctx<'_, S>,
+        m: &Material,
+        f: &Frame,
+        node: &Node,
+        w: Rgb,
+        id: usize,
+        acc: &mut Acc,
+        rec: &mut R,
+    ) {
+        let g = &f.g;
+        let (v, n, ng) = (g.v, g.n, f.ng);
+        let depth = node.depth + 1;
+        let child_branch = |b: Branch| {
+            if node.branch == Branch::Root {
+                b
+            } else {
+                node.branch
+            }
+        };
+        let weights = self.shader.ray_weights(m, g);
+        let wr = weights.reflection;
+        if !wr.is_black() {
+            let mut r = reflect(v, n);
+            if !(r.dot(ng) > 0.0) {
+                // A shading normal sent R below the surface: mirror about the geometric one.
+                r = reflect(v, ng);
+            }
+            let child = Node {
+                ray: Ray::child(
+                    self.settings.offset.apply(f.p, ng, f.error),
+                    r,
+                    RayKind::Reflection,
+                    depth,
+                ),
+                kind: RayKind::Reflection,
+                depth,
+                weight: w * wr,
+                extra: if f.entering { m.tr } else { Attenuation::None },
+                media: node.media,
+                branch: child_branch(Branch::Reflected),
+                parent: Some(id),
+            };
+            self.spawn(ctx, &child, acc, rec);
+        }
+        let wt = weights.transmission;
+        if !wt.is_black()
+            && let Some(t) = weights.refracted
+            // A shading normal can refract the ray back out on the viewer's side of the
+            // geometric surface, where it would start below its own offset origin: refract
+            // about the geometric normal instead (no transmitted ray if that is TIR).
+            && let Some(t) = if t.dot(ng) < 0.0 {
+                Some(t)
+            } else {
+                refract(v, ng, g.eta_v, g.eta_t)
+            }
+        {
+            let entered;
+            let media = if f.entering {
+                entered = node.media.pushed(Medium {
+                    ior: m.ior,
+                    attenuation: m.tt,
+                });
+                &entered
+            } else {
+                node.media.popped()
+            };
+            let child = Node {
+                ray: Ray::child(
+                    self.settings.offset.apply(f.p, -ng, f.error),
+                    t,
+                    RayKind::Transmission,
+                    depth,
+                ),
+                kind: RayKind::Transmission,
+                depth,
+                weight: w * wt,
+                extra: Attenuation::None,
+                media,
+                branch: child_branch(Branch::Transmitted),
+                parent: Some(id),
+            };
+            self.spawn(ctx, &child, acc, rec);
+        }
+    }
+
+    /// Traces `child` unless the depth limit or ε cuts it.
+    fn spawn<S: Scene + ?Sized, R: Recorder>(
+        &self,
+        ctx: &Ctx<'_, S>,
+        child: &Node,
+        acc: &mut Acc,
+        rec: &mut R,
+    ) {
+        let wmax = child.weight.max_channel();
+        if !(wmax > 0.0) {
+            return;
+        }
+        let outcome = if child.depth > self.settings.max_depth {
+            acc.counters.cut_by_depth += 1;
+            Outcome::CutByDepth
+        } else if wmax < self.settings.epsilon {
+            acc.counters.cut_by_epsilon += 1;
+            Outcome::CutByEpsilon
+        } else if self.settings.ray_budget != 0
+            && acc.counters.rays() >= u64::from(self.settings.ray_budget)
+        {
+            acc.counters.cut_by_budget += 1;
+            Outcome::CutByBudget
+        } else {
+            self.trace_node(ctx, child, acc, rec);
+            return;
+        };
+        acc.counters.cut_weight += f64::from(wmax);
+        let b = self.bottom(ctx, child, acc);
+        acc.add_leaf(child.kind, child.branch, child.weight * b);
+        if R::ENABLED {
+            let mut t = TreeNode::new(
+                child.kind,
+                child.depth,
+                child.weight,
+                child.ray.origin,
+                child.ray.direction,
+            );
+            t.outcome = outcome;
+            t.returned = b;
+            rec.push(child.parent, t);
+        }
+    }
+}
+
+/// One ray of the tree, with what it inherits from its path.
+struct Node<'m> {
+    ray: Ray,
+    kind: RayKind,
+    depth: u32,
+    weight: Rgb,
+    /// The parent material's Tr for a reflected segment off its outside.
+    extra: Attenuation,
+    media: &'m Media<'m>,
+    branch: Branch,
+    parent: Option<usize>,
+}
+
+/// How far past the horizon [`keep_on_viewer_side`] bends a shading normal: n·v ≈ this.
+pub const SHADING_NORMAL_MIN_COS: f32 = 1e-3;
+
+/// Returns the shading normal `n` bent toward the unit viewer direction `v` so that
+/// n·v ≈ [`SHADING_NORMAL_MIN_COS`] (the smallest rotation in the plane of `n` and `v`), for an
+/// interpolated normal that faces away from the viewer although the geometric surface faces
+/// it. `None` when `n` and `v` are opposite (no plane to bend in). The tracer bends only normals
+/// with n·v ≤ 0, so it is continuous with the unbent ones.
+#[inline]
+#[must_use]
+pub fn keep_on_viewer_side(n: Vec3, v: Vec3) -> Option<Vec3> {
+    crate::optics::normalize(n + (SHADING_NORMAL_MIN_COS - n.dot(v)) * v).filter(|b| b.dot(v) > 0.0)
+}
+
+impl Node<'_> {
+    /// The attenuation of this ray's segment over distance `d`: the medium it travels through,
+    /// and the parent's Tr for a reflection off its outside.
+    #[inline]
+    fn segment_attenuation(&self, d: f32) -> Rgb {
+        let mut a = Rgb::WHITE;
+        let medium = &self.media.top().attenuation;
+        if !medium.is_none() {
+            a *= medium.eval(d);
+        }
+        if !self.extra.is_none() {
+            a *= self.extra.eval(d);
+        }
+        a
+    }
+}
