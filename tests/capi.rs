@@ -58,31 +58,18 @@ fn rust_render(w: u32, h: u32, samples: u32) -> Vec<u8> {
         .collect()
 }
 
-/// Mean absolute difference (in 8-bit steps) and the fraction of pixels with a channel off by
-/// more than 2 steps.
-fn compare(a: &[u8], b: &[u8]) -> (f64, f64) {
-    assert_eq!(a.len(), b.len());
-    let sum: u64 = a
-        .iter()
-        .zip(b)
-        .map(|(x, y)| u64::from(x.abs_diff(*y)))
-        .sum();
-    let bad = a
-        .chunks(3)
-        .zip(b.chunks(3))
-        .filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > 2))
-        .count();
-    (
-        sum as f64 / a.len() as f64,
-        bad as f64 / (a.len() / 3) as f64,
-    )
-}
-
+/// Asserts that the C host's image is the Rust render's, byte for byte (README.md: "the same
+/// 8-bit image"): 0 channels differ. Prints the counts either way.
 fn assert_matches_rust(ppm: &Path, samples: u32) {
     let (w, h, c) = read_ppm(ppm);
     let r = rust_render(w, h, samples);
-    let (mad, off) = compare(&c, &r);
+    assert_eq!(c.len(), r.len(), "image sizes differ");
     let differing = c.iter().zip(&r).filter(|(x, y)| x != y).count();
+    let sum: u64 = c
+        .iter()
+        .zip(&r)
+        .map(|(x, y)| u64::from(x.abs_diff(*y)))
+        .sum();
     let worst = c
         .iter()
         .zip(&r)
@@ -90,16 +77,19 @@ fn assert_matches_rust(ppm: &Path, samples: u32) {
         .max()
         .unwrap_or(0);
     println!(
-        "C vs Rust render {w}x{h}: mean |Δ| = {mad:.6}/255, {:.3} % of pixels off by > 2/255, \
-         {differing} of {} channels differ (worst by {worst}/255)",
-        100.0 * off,
-        c.len()
+        "C vs Rust render {w}x{h}: {differing} of {} channels differ (mean |Δ| = {:.6}/255, worst \
+         by {worst}/255)",
+        c.len(),
+        sum as f64 / c.len() as f64
     );
-    assert!(mad <= 1.0, "mean absolute difference {mad}/255");
-    assert!(
-        off <= 0.001,
-        "{:.3} % of pixels off by more than 2/255",
-        100.0 * off
+    // The image is not trivially equal (blank or one color).
+    let distinct: std::collections::HashSet<_> = r.chunks(3).collect();
+    assert!(distinct.len() > 100, "{} distinct colors", distinct.len());
+    assert_eq!(
+        differing,
+        0,
+        "{differing} of {} channels differ, worst by {worst}/255",
+        c.len()
     );
 }
 

@@ -15,13 +15,15 @@ const W: u32 = 160;
 const H: u32 = 120;
 
 /// Tolerances of the shading-normal test (8-bit sRGB steps), for a level-6 icosphere (81 920
-/// triangles per sphere; measured: mean 0.010/255, 99.87 % within 2/255, glass mean 0.019/255)
-/// against the analytic sphere: mean absolute difference over the image
+/// triangles per sphere) against the analytic sphere: mean absolute difference over the image
 /// and over the pixels that see the glass sphere first, and the share of pixels with every
-/// channel within 2/255.
-const MEAN_ALL: f64 = 0.1;
-const MEAN_GLASS: f64 = 0.2;
-const WITHIN_2: f64 = 0.995;
+/// channel within 2/255. Each is about 2.5× the measured figure (160×120, 1 sample: mean
+/// 0.010/255, glass mean 0.019/255, 99.870 % within 2/255, i.e. 0.13 % outside; level 2 for
+/// comparison: 0.947/255, 4.824/255, 94.2 %).
+const MEAN_ALL: f64 = 0.025;
+const MEAN_GLASS: f64 = 0.05;
+/// 0.3 % outside (2.3× the measured 0.13 %).
+const WITHIN_2: f64 = 0.997;
 
 /// Returns the image, and the image restricted to the pixels whose primary ray meets the
 /// glass sphere first in the analytic scene.

@@ -1,7 +1,6 @@
 //! The Embree C++ host (`examples/embree/host.cpp`) against the Rust obvhs host
-//! (`examples/mesh.rs`): both build the same scene in code and must render the same image,
-//! mean absolute difference ≤ 1/255 and no channel off by more than 2/255 on ≥ 99.9 % of the
-//! pixels. Needs Embree 3 (Debian's libembree-dev): without it the test is reported ignored, with
+//! (`examples/mesh.rs`): both build the same scene in code and must render the same image, byte
+//! for byte (README.md: "identical"; measured at 160×120: mean difference 0, max 0). Needs Embree 3 (Debian's libembree-dev): without it the test is reported ignored, with
 //! the install line (the build script decides), unless HALL_REQUIRE_SYSTEM_TESTS=1, which makes it
 //! run and fail.
 
@@ -127,8 +126,14 @@ fn embree_host_renders_the_rust_hosts_image() {
         100.0 * d.within,
         d.max
     );
-    assert!(d.mean <= 1.0, "mean difference {:.4}/255", d.mean);
-    assert!(d.within >= 0.999, "{:.3} % within 2/255", 100.0 * d.within);
+    let differing = embree.iter().zip(&rust).filter(|(a, b)| a != b).count();
+    println!("{differing} of {} pixels differ", rust.len());
+    assert_eq!(
+        d.max, 0,
+        "identical images: max difference 0, got {}/255",
+        d.max
+    );
+    assert_eq!(differing, 0, "identical images: {differing} pixels differ");
     // The image is not trivially equal (blank or one color).
     let distinct: std::collections::HashSet<_> = rust.iter().collect();
     assert!(distinct.len() > 1000, "{} distinct colors", distinct.len());
