@@ -261,6 +261,10 @@ struct Check {
     err_wc: f64,
     /// The sample sits on a discontinuity of the model and was not compared.
     skipped: bool,
+    /// How many components were compared against a bound.
+    compared: u32,
+    /// The smallest bound among them.
+    tightest: f64,
     /// A short description of the sample, for failure messages.
     #[allow(dead_code)]
     what: &'static str,
@@ -280,8 +284,21 @@ impl Check {
             ..Self::default()
         }
     }
-    /// Compares one component.
+    /// Compares one component. A bound that is NaN, infinite or negative is a bug in the test
+    /// (it would accept anything, or nothing): panics.
     fn cmp(&mut self, a32: f64, b64: f64, bound: f64) {
+        assert!(
+            bound.is_finite() && bound >= 0.0,
+            "{}: the bound {bound} is not finite and non-negative (a bug in the test's bound)",
+            self.what
+        );
+        self.tightest = if self.compared == 0 {
+            bound
+        } else {
+            self.tightest.min(bound)
+        };
+        self.compared += 1;
+        let a32 = a32 + sabotage(a32);
         let err = if a32 == b64 { 0.0 } else { (a32 - b64).abs() };
         let err = if err.is_nan() { f64::INFINITY } else { err };
         let ratio = if err == 0.0 { 0.0 } else { err / bound };
@@ -296,6 +313,7 @@ impl Check {
         }
     }
     fn cmp_vec(&mut self, a: Vec3, b: DVec3, bound: f64) {
+        // The sabotage (if any) moves a unit direction by its size, through cmp.
         let e = (d(a) - b).length();
         self.cmp(e, 0.0, bound);
     }
@@ -312,6 +330,17 @@ impl Check {
     fn ok(&self) -> bool {
         self.skipped || self.ratio <= 1.0
     }
+}
+
+thread_local! {
+    /// A deliberate relative error put on every f32 result the checks compare (0 but in
+    /// `every_check_rejects_wrong_results`): x becomes x + s·max(1, |x|).
+    static SABOTAGE: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) };
+}
+
+fn sabotage(x: f64) -> f64 {
+    let s = SABOTAGE.with(std::cell::Cell::get);
+    if s == 0.0 { 0.0 } else { s * x.abs().max(1.0) }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1130,6 +1159,119 @@ fn bounds_are_tight_enough_to_catch_bugs() {
     let good = 1.0 - r::fresnel_dielectric(c, 1.52, 1.0);
     let bad = 1.0 - r::fresnel_dielectric(c, 1.0, 1.52);
     assert!((good - bad).abs() > 1e-3);
+}
+
+/// Each check fails on wrong results: every f32 result moved by 0.1 % (relative, absolute
+/// below 1), as a wrong constant, a dropped term or a wrong angle would. Where some component's
+/// bound is below half of that, the check must fail on every sample; the bounds widened past it
+/// (near a critical angle, β → 1, a lobe's steep flank) must be rare. The oracle alone cannot
+/// show this: a check that accepts anything agrees with the oracle too.
+#[test]
+fn every_check_rejects_wrong_results() {
+    const SAMPLES: usize = 2000;
+    const S: f64 = 1e-3;
+    let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+    let mut u = vec![0.0; NU];
+    for (name, f) in CHECKS {
+        let (mut compared, mut tight, mut caught, mut caught_tight) = (0usize, 0, 0, 0);
+        for _ in 0..SAMPLES {
+            for x in u.iter_mut() {
+                *x = rng.next();
+            }
+            let right = run(f, &u);
+            assert!(right.ok(), "{name}: {right:?}");
+            if right.skipped || right.compared == 0 {
+                continue;
+            }
+            SABOTAGE.with(|s| s.set(S));
+            let wrong = run(f, &u);
+            SABOTAGE.with(|s| s.set(0.0));
+            let is_tight = right.tightest < S / 2.0;
+            compared += 1;
+            tight += usize::from(is_tight);
+            caught += usize::from(!wrong.ok());
+            caught_tight += usize::from(is_tight && !wrong.ok());
+            assert!(
+                !is_tight || !wrong.ok(),
+                "{name}: a result off by {S} passed a bound of {:e}: {wrong:?} for {u:?}",
+                right.tightest
+            );
+        }
+        println!(
+            "{name:<32} caught {caught} of {compared} compared ({caught_tight} of {tight} with a \
+             bound below {S}/2)"
+        );
+        // transmission_half_vector has no H' on most random pairs, and the n = 0 / ∞ check
+        // skips half its samples: a quarter must be compared.
+        assert!(
+            compared * 4 > SAMPLES,
+            "{name}: only {compared} samples compared"
+        );
+        // Measured: at least 95.0 % (fresnel_schlick_dielectric, widened near the critical
+        // angle; 96.8 % for transmission_half_vector, 98.5 % for fresnel_dielectric), 100 %
+        // for the other checks.
+        assert!(
+            tight * 100 >= compared * 90,
+            "{name}: only {tight} of {compared} samples have a bound below {S}/2"
+        );
+    }
+}
+
+/// The checks themselves: a bound that is NaN or infinite is refused, a wrong or NaN result
+/// fails, an exact one passes.
+#[test]
+fn check_compares_and_fails() {
+    let mut c = Check::new("t");
+    c.cmp(0.5, 0.5, 0.0);
+    c.cmp_vec(Vec3::X, DVec3::X, 0.0);
+    c.cmp_rgb(Rgb::WHITE, Rgb64::new(1.0, 1.0, 1.0), Rgb64::BLACK);
+    assert!(c.ok() && c.compared == 5, "{c:?}");
+    for (a, b, bound) in [
+        (0.5, 0.5 + 1e-6, 1e-7),
+        (f64::NAN, 0.5, 1.0),
+        (0.5, f64::NAN, 1.0),
+        (f64::INFINITY, f64::INFINITY, 1.0),
+        (1.0, 0.0, 0.5),
+    ] {
+        let mut c = Check::new("t");
+        c.cmp(a, b, bound);
+        // ∞ = ∞ is equal: the one pair here that passes.
+        assert_eq!(c.ok(), a == b, "{a} {b} {bound}: {c:?}");
+    }
+    let mut c = Check::new("t");
+    c.cmp_vec(Vec3::new(1.0, 1e-3, 0.0), DVec3::X, 1e-4);
+    assert!(!c.ok());
+    let mut c = Check::new("t");
+    c.cmp_rgb(
+        Rgb::new(1.0, 0.5, 0.25),
+        Rgb64::new(1.0, 0.5, 0.26),
+        Rgb64::splat(1e-3),
+    );
+    assert!(!c.ok());
+    let mut c = Check::new("t");
+    c.fail();
+    assert!(!c.ok());
+    // A skipped sample passes whatever it holds, and counts as skipped.
+    assert!(Check::skip("t").ok() && Check::skip("t").skipped);
+}
+
+#[test]
+#[should_panic(expected = "not finite and non-negative")]
+fn check_refuses_a_nan_bound() {
+    Check::new("t").cmp(0.5, 0.5, f64::NAN);
+}
+
+#[test]
+#[should_panic(expected = "not finite and non-negative")]
+fn check_refuses_an_infinite_bound() {
+    // lobe_sens returns ∞ for 0 < n < 1: such a bound would excuse any error.
+    Check::new("t").cmp(0.5, 0.7, lobe_sens(0.5, 0.5, EPS));
+}
+
+#[test]
+#[should_panic(expected = "not finite and non-negative")]
+fn check_refuses_a_negative_bound() {
+    Check::new("t").cmp_rgb(Rgb::WHITE, Rgb64::new(1.0, 1.0, 1.0), Rgb64::splat(-1.0));
 }
 
 /// Exact cases every path must agree on bit for bit (or by definition).
