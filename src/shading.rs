@@ -693,11 +693,18 @@ mod tests {
             assert_relative_eq!(a.g, b.g, epsilon = 1e-6);
             assert_relative_eq!(a.b, b.b, epsilon = 1e-6);
         }
-        // The light on the refracted view ray sits at the transmitted lobe's peak.
-        let ft = 1.0 - crate::fresnel::fresnel_dielectric(lights[1].l.dot(-g.n), 1.5, 1.0);
-        assert_relative_eq!(st.r, ft, epsilon = 1e-4);
-        // The mirror-direction light sits at the reflected lobe's peak.
-        assert!(sr.r > 0.0);
+        // Both lights sit at their lobe's peak (lobe = 1), so each term is its Fresnel factor
+        // times the light. At cos θi = 0.8 from index 1 into 1.5, sin θt = 0.4 and
+        // cos θt = sqrt(0.84); the Fresnel equations give rs = (0.8 − 1.5 cos θt)/(0.8 +
+        // 1.5 cos θt), rp = (1.2 − cos θt)/(1.2 + cos θt) and F = (rs² + rp²)/2 =
+        // 0.043894736 (the same at cos θt from the other side, by reciprocity).
+        const F: f32 = 0.043_894_736;
+        // The light on the refracted view ray, red channel 1: (1 − F)·1.
+        assert_relative_eq!(st.r, 1.0 - F, epsilon = 1e-6);
+        assert_relative_eq!(st.g, (1.0 - F) * 0.5, epsilon = 1e-6);
+        // The mirror-direction light (white; the other light is below the surface): F.
+        assert_relative_eq!(sr.r, F, epsilon = 1e-6);
+        assert_eq!((sr.r, sr.r), (sr.g, sr.b));
     }
 
     #[test]
