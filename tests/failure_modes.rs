@@ -4,6 +4,7 @@
 
 use hall::attenuation::Attenuation;
 use hall::fresnel::{fresnel_dielectric, fresnel_schlick};
+use hall::reference as r;
 use hall::shading::{self, ShadingGeometry, specular_power_with};
 use hall::shapes::{self, ListScene, Plane, Shape, Sky, Surface};
 use hall::trace::MAX_DEPTH_CAP;
@@ -122,8 +123,31 @@ fn back_faces() {
         intensity: Rgb::WHITE,
     };
     let t = shading::light_terms(&m, &g, &s);
-    assert!(t.specular_reflection.is_finite() && t.diffuse.is_finite());
-    assert!(t.specular_reflection.r > 0.0);
+    // The value is the f64 oracle's for the flipped geometry (N toward the viewer, inside the
+    // glass looking out).
+    let m64 = r::Material64::from_f32(&m);
+    let want = r::light_terms(
+        &m64,
+        g.n.as_dvec3(),
+        v.as_dvec3(),
+        1.52,
+        1.0,
+        l.as_dvec3(),
+        r::Rgb64::splat(1.0),
+    );
+    for (got, want) in [
+        (t.specular_reflection, want.specular_reflection),
+        (t.diffuse, want.diffuse),
+        (t.specular_transmission, want.specular_transmission),
+    ] {
+        for (a, b) in [(got.r, want.r), (got.g, want.g), (got.b, want.b)] {
+            assert!(
+                (f64::from(a) - b).abs() <= 1e-5 * b.abs().max(1e-3),
+                "{a} vs oracle {b}"
+            );
+        }
+    }
+    assert!(want.specular_reflection.r > 1e-3 && want.diffuse.r > 1e-3);
 }
 
 #[test]
@@ -166,10 +190,15 @@ fn light_opposite_the_viewer() {
         distance: 1.0,
         intensity: Rgb::WHITE,
     };
+    // The light is behind the surface: no reflected or diffuse term, exactly. Plastic does
+    // not transmit; through glass, H' = −V (light on the view ray's continuation), so
+    // −N·H' = N·V = 0.5 and the lobe is 0.5^300 ≈ 4.9e-91: 0 in f32.
     for m in [Material::plastic(Rgb::WHITE), Material::glass()] {
         let t = shading::light_terms(&m, &g, &s);
-        assert!(t.specular_reflection.is_finite() && t.specular_transmission.is_finite());
+        assert_eq!(t, shading::LightTerms::default(), "{m:?}");
     }
+    let h = transmission_half_vector(v, -v, 1.0, 1.52).unwrap();
+    assert!((h + v).length() < 1e-6, "{h}");
 }
 
 #[test]
@@ -190,10 +219,21 @@ fn exponents_zero_and_huge() {
         assert_eq!(specular_power_with(0.0, 0.0, m), 1.0);
         assert_eq!(specular_power_with(above, 1e6, m), 1.0);
         assert_eq!(specular_power_with(-0.2, 0.5, m), 0.0);
-        assert_eq!(
-            specular_power_with(0.9999, 1e6, m).max(0.0),
-            specular_power_with(0.9999, 1e6, m)
-        );
+        // 0.9999 (f32: 0.99989998) to the 1e6: exp(1e6 ln 0.99989998) = 3.6406e-44, a
+        // subnormal (26 steps of 2^-149 = 1.4e-45) for x^n; Schlick's t/(n − nt + t) =
+        // 0.0098984 (in f32 n·t rounds to a multiple of ulp(1e6) = 1/16 first: 0.0099000,
+        // 1.6e-4 relative, measured).
+        let y = f64::from(specular_power_with(0.9999, 1e6, m));
+        let t = f64::from(0.9999f32);
+        if m == PowerMethod::Schlick {
+            let want = t / (1e6 * (1.0 - t) + t);
+            assert!((y - want).abs() <= 3e-4 * want, "{m:?}: {y} vs {want}");
+        } else {
+            let want = (1e6 * t.ln()).exp();
+            assert!((want - 3.6406e-44).abs() < 1e-48);
+            let step = 2f64.powi(-149);
+            assert!((y - want).abs() <= 2.0 * step, "{m:?}: {y:e} vs {want:e}");
+        }
     }
 }
 

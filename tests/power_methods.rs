@@ -77,10 +77,32 @@ fn every_method_keeps_the_edge_cases() {
         // Infinite exponent: 1 at the peak only.
         assert_eq!(p(1.0, f32::INFINITY), 1.0, "{m:?}");
         assert_eq!(p(0.999_999, f32::INFINITY), 0.0, "{m:?}");
-        // Huge exponents stay in [0, 1] and never NaN.
-        for x in [0.5f32, 0.999, 0.999_999_9] {
-            let y = p(x, 1e6);
-            assert!((0.0..=1.0).contains(&y), "{m:?} {x}: {y}");
+        // Huge exponents: x^1e6 underflows to 0 for x = 0.5 and 0.999 (e^-693147, e^-1000.5),
+        // and (1 − 2^-23)^1e6 = e^-0.1192 = 0.887622 (0.999_999_9 rounds to 1 − 2^-23).
+        // Schlick's t/(n − nt + t) there is 1.0e-6, 9.98e-4 and 0.893488; in f32 n·t rounds to
+        // a multiple of ulp(1e6) = 1/16 before n − nt cancels, which leaves 0.888889 at
+        // 1 − 2^-23 (0.5 % off its own formula; measured).
+        for (x, powf, schlick, rel) in [
+            (0.5f32, 0.0, 0.5 / (0.5e6 + 0.5), 1e-6),
+            (0.999, 0.0, 0.999 / (1e6 * 0.001 + 0.999), 1e-4),
+            (0.999_999_9, 0.887_622, 0.893_488, 6e-3),
+        ] {
+            let y = f64::from(p(x, 1e6));
+            let t = f64::from(x);
+            if m == PowerMethod::Schlick {
+                let want = t / (1e6 * (1.0 - t) + t);
+                assert!(
+                    (want - schlick).abs() <= 1e-3 * schlick,
+                    "{want} vs {schlick}"
+                );
+                assert!((y - want).abs() <= rel * want, "{m:?} {x}: {y} vs {want}");
+            } else if powf == 0.0 {
+                assert_eq!(y, 0.0, "{m:?} {x}");
+            } else {
+                let want = (1e6 * t.ln()).exp();
+                assert!((want - powf).abs() <= 1e-6);
+                assert!((y - want).abs() <= 1e-5, "{m:?} {x}: {y} vs {want}");
+            }
         }
     }
 }

@@ -91,6 +91,23 @@ fn eta() -> impl Strategy<Value = f32> {
     ]
 }
 
+/// A refractive index over the range validation accepts for a ratio: [`eta`], or log-uniform
+/// in [10^−2.99, 10^2.99], so that η_i/η_t reaches 0.95e6 either way (`MAX_INDEX_RATIO` is
+/// 1e6).
+fn wide_eta() -> impl Strategy<Value = f32> {
+    prop_oneof![
+        2 => eta(),
+        1 => (-2.99f32..2.99).prop_map(|e| 10f32.powf(e)),
+    ]
+}
+
+/// The error scale of a refraction between `a` and `b`: the relative index ρ = max(a/b, b/a),
+/// or the larger index where that is bigger and at most 3 (so that for the indices of [`eta`]
+/// the scale is the larger index, as the bounds below were first written).
+fn refraction_scale(a: f32, b: f32) -> f32 {
+    (a / b).max(b / a).max(a.max(b).min(3.0))
+}
+
 fn unit_interval() -> impl Strategy<Value = f32> {
     prop_oneof![4 => 0.0f32..=1.0, 1 => Just(0.0f32), 1 => Just(1.0f32)]
 }
@@ -250,13 +267,17 @@ proptest! {
 // Snell transmission
 
 proptest! {
-    #![proptest_config(config())]
+    // TIR rejections in the there-and-back test: counted as rejects, not passes.
+    #![proptest_config(ProptestConfig { max_global_rejects: 4 * CASES, ..config() })]
 
     /// η_i sin θ_i = η_t sin θ_t; T is unit, on the far side of the surface from V, and in
     /// the plane of N and V with its tangential part along −V's.
     #[test]
     fn refract_obeys_snell_law_and_lands_unit_on_the_far_side(
         (n, v) in normal_and_dir(),
+        // Ordinary indices: at large ratios from the dense side the transmitted direction is
+        // ill-conditioned in f32 (refract_is_unit_and_obeys_snell_at_extreme_index_ratios
+        // covers ratios up to 1e6).
         eta_i in eta(),
         eta_t in eta(),
     ) {
@@ -271,7 +292,11 @@ proptest! {
         };
         prop_assert!(t.is_finite());
         let eta_max = eta_i.max(eta_t);
-        prop_assert!((t.length() - 1.0).abs() <= 16.0 * EPS * eta_max, "|T| = {}", t.length());
+        let scale = refraction_scale(eta_i, eta_t);
+        // |T| − 1 grows with ρ until refract renormalizes (|T|² − 1 > 1e-4): then it is 1 within
+        // a few ulps, so never more than 5e-5 off.
+        let len_tol = (16.0 * EPS * scale).min(5e-5 + 4.0 * EPS);
+        prop_assert!((t.length() - 1.0).abs() <= len_tol, "|T| = {}", t.length());
         let sin_i = v.cross(n).length();
         let sin_t = t.cross(n).length();
         prop_assert!(
@@ -280,10 +305,60 @@ proptest! {
         );
         // Far side: T·N has the opposite sign to V·N.
         prop_assert!(t.dot(n) * cos_v.signum() < 0.0, "T {t} on V's side; V·N = {cos_v}");
-        prop_assert!(coplanarity(t, n, v) <= 64.0 * EPS * eta_max);
+        prop_assert!(coplanarity(t, n, v) <= 64.0 * EPS * scale);
         let tangential = |x: Vec3| x - x.dot(n) * n;
         // Anti-parallel tangential parts (at normal incidence both are rounding noise of ~ε).
-        prop_assert!(tangential(t).dot(tangential(v)) <= 64.0 * EPS * EPS * eta_max);
+        prop_assert!(tangential(t).dot(tangential(v)) <= 64.0 * EPS * EPS * scale);
+    }
+
+    /// At relative indices up to `MAX_INDEX_RATIO` (1e6) either way, T is unit within 5e-5
+    /// (refract renormalizes once |T|² is off by 1e-4: the tangential part −η(V − cN) carries
+    /// an error of about ε·η, |T| − 1 about 0.1 at η = 1e5 without it) and obeys Snell's law to
+    /// the same relative precision into the denser medium. From the denser side T exists only
+    /// within sin θ_i < 1/η of the normal: the view is drawn there.
+    #[test]
+    fn refract_is_unit_and_obeys_snell_at_extreme_index_ratios(
+        n in normal(),
+        log_ratio in 2.0f32..6.0,
+        into_denser in any::<bool>(),
+        u in 0.0f32..0.999,
+        phi in 0.0f32..core::f32::consts::TAU,
+        eta_t in 0.5f32..2.0,
+    ) {
+        let ratio = 10f32.powf(log_ratio).min(hall::optics::MAX_INDEX_RATIO);
+        let (eta_i, sin_i) = if into_denser {
+            (eta_t / ratio, u)
+        } else {
+            (eta_t * ratio, u / ratio)
+        };
+        let cos_i = (1.0 - f64::from(sin_i).powi(2)).sqrt() as f32;
+        let v = around(n, cos_i, phi);
+        let t = refract(v, n, eta_i, eta_t);
+        let rho = f64::from(eta_i) / f64::from(eta_t);
+        let sin_v = f64::from(v.cross(n).length());
+        // The documented predicate, from the f32 cosine: near 1 it is quantized (steps of
+        // 2^-24), so from the dense side at η ≳ 3e3 only a cosine rounded to 1 transmits.
+        let c = f64::from(n.dot(v).abs().min(1.0));
+        let sin2_t = rho * rho * (1.0 - c * c);
+        prop_assume!((sin2_t - 1.0).abs() > 1e-6, "within rounding of the critical angle");
+        prop_assert_eq!(t.is_none(), sin2_t > 1.0, "η {} c {}", rho, c);
+        prop_assume!(t.is_some(), "TIR");
+        let t = t.unwrap();
+        prop_assert!((t.length() - 1.0).abs() <= 5e-5 + 4.0 * EPS, "|T| = {}", t.length());
+        prop_assert!(t.dot(n) * n.dot(v).signum() < 0.0, "T on V's side");
+        // Snell: sin θt = η sin θi, both sines computed here in f64 from the f32 vectors.
+        let (t64, n64) = (t.as_dvec3(), n.as_dvec3());
+        let sin_t = t64.cross(n64).length() / t64.length();
+        // Into the denser medium only: from the dense side at large η the quantized cosine and
+        // the directly computed tangential part disagree, and the renormalized T is as
+        // ill-conditioned as MAX_INDEX_RATIO warns.
+        if into_denser {
+            let tol = 16.0 * f64::from(EPS) + 1e-6 * rho * sin_v;
+            prop_assert!(
+                (sin_t - rho * sin_v).abs() <= tol,
+                "sin θt {sin_t} vs η sin θi {} (tol {tol})", rho * sin_v
+            );
+        }
     }
 
     /// TIR exactly past the critical angle and never before it: refract's None agrees with the
@@ -361,7 +436,9 @@ proptest! {
         let v = around(n, c, phi);
         let cos_i = n.dot(v).abs();
         prop_assume!(cos_i >= 3e-3);
-        let Some(t) = refract(v, n, a, b) else { return Ok(()); };
+        let t = refract(v, n, a, b);
+        prop_assume!(t.is_some(), "TIR: no way there");
+        let t = t.unwrap();
         let cos_t = n.dot(t).abs();
         prop_assume!(cos_t >= 3e-3);
         let back = refract(t, n, b, a);
@@ -378,7 +455,8 @@ proptest! {
 // Half vectors
 
 proptest! {
-    #![proptest_config(config())]
+    // TIR rejections (β < 1) in the H' peak test: counted as rejects, not passes.
+    #![proptest_config(ProptestConfig { max_global_rejects: 4 * CASES, ..config() })]
 
     /// H makes equal angles with L and V and lies in their plane. Near L = −V the sum L + V is
     /// short and its direction carries an error of about ε/|L + V|, hence the tolerance.
@@ -419,7 +497,9 @@ proptest! {
     ) {
         let v = around(n, c, phi).normalize();
         let eta_l = eta_v * beta;
-        let Some(l) = refract(v, n, eta_v, eta_l) else { return Ok(()); };
+        let l = refract(v, n, eta_v, eta_l);
+        prop_assume!(l.is_some(), "TIR: no refracted view ray");
+        let l = l.unwrap();
         let cos_v = n.dot(v);
         let cos_l = n.dot(l).abs();
         let h = transmission_half_vector(v, l, eta_v, eta_l);
@@ -515,8 +595,8 @@ proptest! {
     fn fresnel_choices_lie_in_unit_interval(
         f in fresnel_choice(),
         c in cosine(),
-        eta_i in eta(),
-        eta_t in eta(),
+        eta_i in wide_eta(),
+        eta_t in wide_eta(),
     ) {
         for x in channels(f.reflectance(c, eta_i, eta_t))
             .into_iter()
@@ -530,8 +610,8 @@ proptest! {
     #[test]
     fn dielectric_reflectance_plus_transmittance_is_one(
         c in cosine(),
-        eta_i in eta(),
-        eta_t in eta(),
+        eta_i in wide_eta(),
+        eta_t in wide_eta(),
     ) {
         let f = Fresnel::Dielectric;
         let r = f.reflectance(c, eta_i, eta_t);
@@ -545,7 +625,7 @@ proptest! {
 
     /// Normal incidence: R = ((η1 − η2)/(η1 + η2))², from either side, against f64.
     #[test]
-    fn dielectric_normal_incidence_matches_f0_formula(eta_1 in eta(), eta_2 in eta()) {
+    fn dielectric_normal_incidence_matches_f0_formula(eta_1 in wide_eta(), eta_2 in wide_eta()) {
         let (a, b) = (f64::from(eta_1), f64::from(eta_2));
         let f0 = ((a - b) / (a + b)).powi(2);
         for c in [1.0f32, -1.0] {

@@ -660,7 +660,11 @@ fn exponent_zero_gives_a_flat_lobe_of_one_over_the_lit_hemisphere() {
             let l = l.normalize();
             let t = shading::light_terms(&m, &g, &sample(l, Rgb::WHITE));
             assert_eq!(t.specular_reflection, Rgb::BLACK);
-            let expected = if phong || transmission_half_vector(v, l, 1.0, 1.5).is_some() {
+            // H' exists where −L·V > min(η)/max(η) = 1/1.5 (optics::transmission_half_vector's
+            // documented condition; these lights are far from its edge: −L·V = 0.8, 0.46, 1,
+            // 8e-4).
+            let h_prime_exists = -f64::from(l.dot(v)) > 1.0 / 1.5;
+            let expected = if phong || h_prime_exists {
                 Rgb::WHITE
             } else {
                 Rgb::BLACK
@@ -741,8 +745,11 @@ fn attenuation_keeps_its_limits_at_zero_and_infinite_distance() {
     assert_eq!(exp.eval(1e30), Rgb::new(0.0, 0.0, 1.0));
     assert_eq!(exp.eval(f32::MAX), Rgb::new(0.0, 0.0, 1.0));
     let nearly = Attenuation::Exponential(Rgb::splat(0.999_999_9));
+    // 0.9999999 rounds to 1 − 2^-23 in f32: (1 − 2^-23)^1e6 = exp(1e6 ln(1 − 2^-23)) = 0.887622.
     let x = nearly.eval(1e6).r;
-    assert!(x > 0.0 && x < 1.0 && x.is_finite());
+    let want = (1e6 * (1.0 - 2f64.powi(-23)).ln()).exp();
+    assert!((want - 0.887_622).abs() < 1e-6);
+    assert!((f64::from(x) - want).abs() <= 1e-5, "{x} vs {want}");
     assert_eq!(
         nearly.eval(1e38),
         Rgb::BLACK,
@@ -903,6 +910,11 @@ fn fresnel_conductor_stays_in_unit_interval_for_extreme_finite_indices() {
                         (0.0..=1.0).contains(&f),
                         "F({c}; {eta_i} → {eta} + {k}i) = {f}"
                     );
+                    // Documented: a relative index |η + iκ| above 1e18 is 1, the limit.
+                    let rel = f64::from(eta).hypot(f64::from(k)) / f64::from(eta_i);
+                    if rel > 1.01e18 {
+                        assert_eq!(f, 1.0, "F({c}; {eta_i} → {eta} + {k}i)");
+                    }
                 }
             }
         }
