@@ -1,0 +1,216 @@
+//! Tests that close the gaps a mutation run (cargo-mutants on src/optics.rs, src/fresnel.rs,
+//! src/attenuation.rs; issue 14) found: each fails for the mutant named in its comment. Expected
+//! values are literals or formulas written here.
+
+use hall::fresnel::fresnel_conductor;
+use hall::light::Light;
+use hall::shapes::{ListScene, Shape, Sky, Sphere, Surface};
+use hall::{
+    Attenuation, Fresnel, Lights, Material, Materials, Offset, Ray, Rgb, Scene, Settings, Tracer,
+    Vec3, refract,
+};
+
+/// An index-matched ball (index 1, as the vacuum around it: no refraction, no reflection,
+/// F = 0) of radius 1 at the origin with interior attenuation `tt`, under a white sky, no
+/// lights, no ambient.
+fn clear_ball(tt: Attenuation) -> ListScene {
+    let m = Material::dielectric(hall::ior::VACUUM, tt);
+    ListScene {
+        shapes: vec![Shape::Sphere(Sphere {
+            center: Vec3::ZERO,
+            radius: 1.0,
+            surface: Surface::Uniform(0),
+        })],
+        materials: Materials::new(vec![m]).unwrap(),
+        lights: Lights::new(Vec::<Light>::new()).unwrap(),
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::WHITE),
+    }
+}
+
+/// A scene that keeps only the list scene's closest hits, so that its shadow rays take the
+/// default occlusion walk (`hall::scene::occlusion_by_closest_hit`, the one mesh hosts use).
+struct ClosestHitOnly(ListScene);
+
+impl Scene for ClosestHitOnly {
+    fn intersect(&self, ray: &Ray) -> Option<hall::Hit> {
+        self.0.intersect(ray)
+    }
+    fn materials(&self) -> &Materials {
+        self.0.materials()
+    }
+    fn lights(&self) -> &Lights {
+        self.0.lights()
+    }
+    fn ambient(&self) -> Rgb {
+        self.0.ambient()
+    }
+    fn background(&self, direction: Vec3) -> Rgb {
+        self.0.background(direction)
+    }
+}
+
+/// The attenuations of the tests and what they leave of a 2-unit chord: T^2 for T = 0.5,
+/// 1/(1 + a·2) for a = 1.
+const CASES: [(Attenuation, f32); 2] = [
+    (Attenuation::Exponential(Rgb::splat(0.5)), 0.25),
+    (Attenuation::Glassner(Rgb::splat(1.0)), 1.0 / 3.0),
+];
+
+#[test]
+fn is_none_holds_for_the_identity_attenuations_only() {
+    // Mutants: is_none forced true; the Exponential (== WHITE) or Glassner (== BLACK)
+    // comparison inverted.
+    assert!(Attenuation::None.is_none());
+    assert!(Attenuation::Exponential(Rgb::WHITE).is_none());
+    assert!(
+        Attenuation::Exponential(Rgb::splat(2.0)).is_none(),
+        "T clamps to 1"
+    );
+    assert!(Attenuation::Glassner(Rgb::BLACK).is_none());
+    assert!(
+        Attenuation::Glassner(Rgb::splat(-1.0)).is_none(),
+        "a clamps to 0"
+    );
+    assert!(!Attenuation::Exponential(Rgb::splat(0.5)).is_none());
+    assert!(!Attenuation::Exponential(Rgb::new(1.0, 1.0, 0.99)).is_none());
+    assert!(!Attenuation::Glassner(Rgb::splat(1.0)).is_none());
+    assert!(!Attenuation::Glassner(Rgb::new(0.0, 0.0, 1e-3)).is_none());
+}
+
+#[test]
+fn shadow_rays_through_a_medium_are_attenuated_over_the_chord() {
+    // Mutants: Attenuation::is_none forced true or its comparisons inverted make both
+    // occlusion walks skip T^D (1/(1 + aD)) inside the ball: 1 instead of the value.
+    for (tt, expected) in CASES {
+        let scene = clear_ball(tt);
+        // Through the centre: a chord of 2.
+        let ray = Ray {
+            t_max: 10.0,
+            ..Ray::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z)
+        };
+        let list = scene.occlusion(&ray, Offset::Robust).unwrap();
+        let walk = ClosestHitOnly(scene.clone())
+            .occlusion(&ray, Offset::Robust)
+            .unwrap();
+        for (who, got) in [("list scene", list), ("closest-hit walk", walk)] {
+            for x in [got.r, got.g, got.b] {
+                assert!(
+                    (x - expected).abs() <= 1e-5,
+                    "{who}, {tt:?}: {got:?}, expected {expected}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn traced_rays_through_a_medium_are_attenuated_over_the_chord() {
+    // Mutants as above: the tracer's segment attenuation skips the medium.
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    for (tt, expected) in CASES {
+        let scene = clear_ball(tt);
+        let r = tracer
+            .trace(&scene, Vec3::new(0.0, 0.0, -5.0), Vec3::Z)
+            .unwrap();
+        assert!(
+            (r.color.r - expected).abs() <= 1e-5,
+            "{tt:?}: {:?}, expected {expected}",
+            r.color
+        );
+        let r = tracer
+            .trace(&ClosestHitOnly(scene), Vec3::new(0.0, 0.0, -5.0), Vec3::Z)
+            .unwrap();
+        assert!(
+            (r.color.r - expected).abs() <= 1e-5,
+            "{tt:?}: {:?}",
+            r.color
+        );
+    }
+}
+
+#[test]
+fn a_black_constant_fresnel_is_zero_and_does_no_work() {
+    // Mutant: Fresnel::is_zero forced false (then a black Fst still "transmits" and spawns
+    // transmitted rays of weight 0).
+    assert!(Fresnel::Constant(Rgb::BLACK).is_zero());
+    assert!(!Fresnel::Constant(Rgb::new(0.0, 0.0, 1e-6)).is_zero());
+    assert!(!Fresnel::Dielectric.is_zero());
+    assert!(
+        !Fresnel::SchlickF0(Rgb::BLACK).is_zero(),
+        "0 at normal incidence, not at grazing"
+    );
+    let black = Material {
+        fsr: Fresnel::Constant(Rgb::BLACK),
+        fst: Fresnel::Constant(Rgb::BLACK),
+        ..Material::glass()
+    };
+    assert!(!black.transmits() && !black.reflects());
+    // A ball of it casts no secondary ray.
+    let mut scene = clear_ball(Attenuation::None);
+    scene.materials = Materials::new(vec![black]).unwrap();
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let r = tracer
+        .trace(&scene, Vec3::new(0.0, 0.0, -5.0), Vec3::Z)
+        .unwrap();
+    assert_eq!((r.counters.reflection, r.counters.transmission), (0, 0));
+    assert_eq!(r.counters.nodes, 1);
+}
+
+#[test]
+fn fresnel_conductor_is_total_reflection_not_nan_for_tiny_indices() {
+    // Mutant: the NaN guard after the complex arithmetic removed. For a tiny relative index
+    // (|η + iκ| ≲ 1e-19) away from normal incidence an intermediate overflows to ∞/∞; the limit
+    // (documented) is total reflection, and F → 1 as |η + iκ| → 0 at every angle.
+    assert_eq!(
+        fresnel_conductor(0.7, 1.0, 1.778_279_3e-20, 3.162_277_6e-20),
+        1.0
+    );
+    assert_eq!(fresnel_conductor(0.1, 1.0, 1e-37, 5.623_413_3e-20), 1.0);
+    let tiny: Vec<f32> = (0..=92)
+        .map(|i| 10f32.powf(-38.0 + 0.25 * i as f32))
+        .collect();
+    for c in [1.0f32, 0.7, 0.1, 1e-3, 1e-6, 0.0] {
+        for &eta in &tiny {
+            for &k in std::iter::once(&0.0).chain(&tiny) {
+                let f = fresnel_conductor(c, 1.0, eta, k);
+                // |η + iκ| ≤ 1.4e-15 here: |r_perp| and |r_par| are 1 to within 1e-14.
+                assert!((0.999..=1.0).contains(&f), "F({c}; 1 → {eta} + {k}i) = {f}");
+            }
+        }
+    }
+}
+
+#[test]
+fn refract_renormalizes_at_extreme_index_ratios() {
+    // Mutant: the renormalization test inverted (renormalize when |T|² is close to 1, keep T
+    // when it is not). From the denser side at η = 1e3..1e5 the tangential part −η(V − cN)
+    // carries the rounding of V − cN times η: |T| − 1 reaches about 0.1 without it.
+    let (mut worst, mut dense) = (0.0f32, 0);
+    for &ratio in &[1e3f32, 1e4, 1e5, 1e6] {
+        for i in 0..64 {
+            let a = i as f32 * 0.7;
+            let n = Vec3::new(a.sin(), 0.5, a.cos()).normalize();
+            let (t1, _) = n.any_orthonormal_pair();
+            // sin θi = s/η, well inside the critical sine 1/η.
+            for s in [0.1f32, 0.5, 0.9] {
+                let sin_i = s / ratio;
+                let v = (n * (1.0 - sin_i * sin_i).sqrt() + t1 * sin_i).normalize();
+                // From the dense side the f32 cosine decides: within an ulp of 1 it rounds to
+                // 1 (transmission) or to 1 − 2^-24 (sin²θt = η²·1.2e-7: TIR above η ≈ 3e3).
+                if let Some(t) = refract(v, n, ratio, 1.0) {
+                    dense += 1;
+                    worst = worst.max((t.length() - 1.0).abs());
+                }
+                // And from the rare side into the dense one.
+                let t = refract(v, n, 1.0, ratio).expect("into the denser medium");
+                worst = worst.max((t.length() - 1.0).abs());
+            }
+        }
+    }
+    assert!(
+        dense >= 200,
+        "only {dense} transmissions from the dense side"
+    );
+    assert!(worst <= 5e-5 + 4.0 * f32::EPSILON, "|T| − 1 up to {worst}");
+}
