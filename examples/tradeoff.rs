@@ -10,7 +10,7 @@
 //! (min..max) is kept in the CSV. Error is per pixel in linear RGB against the f64 reference
 //! at the same sample positions: MAE is the mean over pixels and channels of |f32 − f64|, the
 //! pixel error the largest channel difference, and p99.9 its 99.9th percentile. Model choices
-//! (constant Fresnel, the attenuation form, Phong against Hall lobes, the lecture's Phong
+//! (constant Fresnel, the attenuation form, Phong against Hall lobes, Phong
 //! shader) change the model, not its accuracy: they go in a separate table of how much the
 //! image changes against the default f32 render, and what they cost.
 
@@ -122,7 +122,7 @@ enum Lobes {
     Hall,
     /// Phong's (R·V)^n and the Phong-like (T·L)^n' in the Hall shader.
     Phong,
-    /// The lecture's assignment equation ([`PhongShader`]).
+    /// Whitted's equation with Phong highlights ([`PhongShader`]).
     PhongShader,
 }
 
@@ -239,9 +239,7 @@ fn model_configs() -> Vec<Config> {
             c.atten = AttenChoice::Glassner
         }),
         Config::vary("model", "lobes=phong", |c| c.lobes = Lobes::Phong),
-        Config::vary("model", "shader=phong (lecture)", |c| {
-            c.lobes = Lobes::PhongShader
-        }),
+        Config::vary("model", "shader=phong", |c| c.lobes = Lobes::PhongShader),
     ]
 }
 
@@ -1090,10 +1088,9 @@ fn summarize(
     ) {
         let _ = writeln!(
             s,
-            "- Default f32 configuration on the default scene: MAE {} (target ≤ 1e-4: {}), \
+            "- Default f32 configuration on the default scene: MAE {}, \
              p99.9 {}; {:.4}s against the f64 reference's {:.4}s ({:.1}× faster).",
             fmt_e(d.mae),
-            if d.mae <= 1e-4 { "met" } else { "missed" },
             fmt_e(d.p999),
             d.time,
             r.1,
@@ -1120,17 +1117,11 @@ fn summarize(
             Some(b) => {
                 let _ = writeln!(
                     s,
-                    "  ε termination matching it: {} with MAE {} and {} nodes, {:.2}× fewer \
-                     (target ≥ 2×: {}).",
+                    "  ε termination matching it: {} with MAE {} and {} nodes, {:.2}× fewer.",
                     b.cfg.name,
                     fmt_e(b.mae),
                     b.nodes,
                     d12.nodes as f64 / b.nodes as f64,
-                    if d12.nodes as f64 >= 2.0 * b.nodes as f64 {
-                        "met"
-                    } else {
-                        "missed"
-                    }
                 );
             }
             None => {
@@ -1152,7 +1143,7 @@ fn summarize(
         let _ = writeln!(
             s,
             "- Default render, 2 threads against 1: {:.2}× (1 thread {:.4}s [{:.4}..{:.4}], \
-             2 threads {:.4}s [{:.4}..{:.4}]; target ≥ 1.8×: {}).",
+             2 threads {:.4}s [{:.4}..{:.4}]).",
             one.1 / two.1,
             one.1,
             one.2,
@@ -1160,11 +1151,6 @@ fn summarize(
             two.1,
             two.2,
             two.3,
-            if one.1 / two.1 >= 1.8 {
-                "met"
-            } else {
-                "missed"
-            }
         );
     }
     for scene in ["default", "glass", "diffuse"] {

@@ -113,13 +113,6 @@ impl Rgb {
     pub const fn to_array(self) -> [f32; 3] {
         [self.r, self.g, self.b]
     }
-
-    /// Returns the mean of the three channels.
-    #[inline]
-    #[must_use]
-    pub fn mean(self) -> f32 {
-        (self.r + self.g + self.b) * (1.0 / 3.0)
-    }
 }
 
 /// Returns the sRGB encoding (IEC 61966-2-1 transfer function) of a linear value in \[0, 1\].

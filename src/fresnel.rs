@@ -1,7 +1,7 @@
 //! The Fresnel factors F of the model: the fraction of light a surface reflects (Fsr) or
 //! transmits (Fst) at a given angle.
 //!
-//! The lecture simplifies F to a constant color; real materials need the angle. [`Fresnel`] is
+//! The simplest models take F as a constant color; real materials need the angle. [`Fresnel`] is
 //! the material's choice among constant, Schlick's approximation, the exact unpolarized
 //! dielectric formula and the conductor formula (complex index). The free functions are the same
 //! formulas for hosts that want them alone.
@@ -218,11 +218,11 @@ impl Complex {
 ///
 /// [`reflectance`](Self::reflectance) gives Fsr and [`transmittance`](Self::transmittance) gives
 /// Fst. For the physical choices Fst = 1 − Fsr at the same angle (energy is conserved at the
-/// interface); for [`Fresnel::Constant`] both return the constant, as in the lecture, where the
+/// interface); for [`Fresnel::Constant`] both return the constant, as in the simplified models, where the
 /// two are separate colors of the material.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Fresnel {
-    /// The lecture's simplification: a constant color, independent of angle and indices.
+    /// The classic simplification: a constant color, independent of angle and indices.
     Constant(Rgb),
     /// Schlick's approximation with F0 from the two indices, evaluated at the transmitted angle
     /// from the denser side and 1 under total internal reflection.

@@ -58,7 +58,7 @@ pub struct Material {
     pub fsr: Fresnel,
     /// Fst: the Fresnel transmittance choice (1 − Fsr for the physical choices).
     pub fst: Fresnel,
-    /// Fdr: the diffuse color (the lecture's Cd).
+    /// Fdr: the diffuse color (Cd in Phong's notation).
     pub fdr: Rgb,
     /// n: the exponent of the reflected highlight. 0 gives a flat lobe; `f32::INFINITY` a mirror
     /// with no highlight from point lights.
@@ -146,7 +146,7 @@ impl Material {
     /// A plastic: diffuse `color` under a white highlight (n = 80) and a faint white mirror
     /// reflection, ksr = 0.25, kdr = 0.75.
     ///
-    /// Fsr is the lecture's constant white, not a dielectric Fresnel: the model's lobe is not
+    /// Fsr is a constant white, not a dielectric Fresnel: the model's lobe is not
     /// normalized, so a physical F0 of 0.04 would make the highlight all but invisible.
     #[must_use]
     pub fn plastic(color: Rgb) -> Self {
@@ -160,8 +160,8 @@ impl Material {
         }
     }
 
-    /// A perfect silver-white mirror: ksr = 1 with a constant white Fsr, a sharp highlight
-    /// (n = 400), no diffuse part.
+    /// A silver-white mirror: ksr = 1 with a constant Fsr of 0.9 (a silver reflects about 90 %
+    /// of visible light), a sharp highlight (n = 400), no diffuse part.
     #[must_use]
     pub fn mirror() -> Self {
         Self {
@@ -243,15 +243,17 @@ impl Material {
         Self::dielectric(ior::DIAMOND, Attenuation::None)
     }
 
-    /// The lecture's assignment form: kd + ks = 1 and
+    /// A Phong-style opaque material with kd + ks = 1, for Whitted's equation with Phong
+    /// highlights ([`PhongShader`](crate::PhongShader)):
     /// I = ks Σ IL Cs cos^n φ + kd Σ IL Cd cos θ + ks Ir Cs + kd Ia Cd,
     /// with φ the angle between the light's mirror direction and V (Phong's lobe), θ the angle
     /// between N and L, Cs the specular color (a constant Fresnel) and Cd the diffuse color.
     ///
     /// `kd` is clamped to \[0, 1\] (NaN becomes 0) and ks = 1 − kd. The surface does not
-    /// transmit.
+    /// transmit. (This is the form of the course assignment hall grew from; the constructor was
+    /// `Material::assignment` before 0.3.)
     #[must_use]
-    pub fn assignment(kd: f32, cs: Rgb, cd: Rgb, n: f32) -> Self {
+    pub fn phong(kd: f32, cs: Rgb, cd: Rgb, n: f32) -> Self {
         let kd = kd.max(0.0).min(1.0);
         Self {
             ksr: 1.0 - kd,
@@ -359,7 +361,7 @@ mod tests {
             Material::glass(),
             Material::water(),
             Material::diamond(),
-            Material::assignment(0.6, Rgb::WHITE, Rgb::new(1.0, 0.0, 0.0), 20.0),
+            Material::phong(0.6, Rgb::WHITE, Rgb::new(1.0, 0.0, 0.0), 20.0),
         ] {
             assert_eq!(m.validate(), Ok(()), "{m:?}");
             assert!(m.kdr + m.ksr <= 1.0 && m.kst <= 1.0);
@@ -399,10 +401,10 @@ mod tests {
     }
 
     #[test]
-    fn assignment_form_keeps_kd_plus_ks_one() {
-        let m = Material::assignment(0.25, Rgb::WHITE, Rgb::WHITE, 10.0);
+    fn phong_form_keeps_kd_plus_ks_one() {
+        let m = Material::phong(0.25, Rgb::WHITE, Rgb::WHITE, 10.0);
         assert_eq!(m.kdr + m.ksr, 1.0);
-        let m = Material::assignment(f32::NAN, Rgb::WHITE, Rgb::WHITE, 10.0);
+        let m = Material::phong(f32::NAN, Rgb::WHITE, Rgb::WHITE, 10.0);
         assert_eq!((m.kdr, m.ksr), (0.0, 1.0));
     }
 }

@@ -1,9 +1,9 @@
 //! Vector helpers of the model: the half vector H, the mirror direction R, Snell transmission T,
-//! the transmission half vector H', and the lecture's table of refractive indices.
+//! the transmission half vector H', and a table of refractive indices.
 //!
 //! **Convention.** Every direction points *away* from the surface point: `n` is the unit normal,
 //! `v` points to the viewer (the negated incoming ray direction), `l` points to the light. This is
-//! the lecture's convention and pbrt's (`wo`, `wi`). glam's [`Vec3::reflect`] and
+//! Hall's convention and pbrt's (`wo`, `wi`). glam's [`Vec3::reflect`] and
 //! [`Vec3::refract`] follow GLSL instead (the incident vector points *toward* the surface, and
 //! `refract` returns zero on total internal reflection); the tests tie the two together.
 //!
@@ -14,7 +14,7 @@
 
 use glam::Vec3;
 
-/// Refractive indices from the lecture's table (at about 589 nm and 20 °C; all are standard
+/// Refractive indices of common media (at about 589 nm and 20 °C; all are standard
 /// published values).
 pub mod ior {
     /// Vacuum, 1 by definition.
@@ -199,8 +199,8 @@ pub const MAX_INDEX_RATIO: f32 = 1e6;
 ///
 /// H' = normalize(η_v V + η_l L) · sign(η_l − η_v),
 ///
-/// which equals the lecture's (V + βL)/(β − 1) with β = η_l/η_v once `l` points *to* the light
-/// (the lecture's printed (V − βL)/(β − 1) holds only for `l` as the light's direction of travel).
+/// which equals Hall's (V + βL)/(β − 1) with β = η_l/η_v once `l` points *to* the light (the
+/// often printed (V − βL)/(β − 1) holds only for `l` as the light's direction of travel).
 /// The division by β − 1 only fixes the sign, so this function never divides by it. The result is
 /// unit length and oriented toward the light's side: `H'·l > 0` and `H'·v < 0`, so with N facing
 /// the viewer the transmitted lobe is (−N·H')^n', which is 1 when `l` lies exactly on the refracted
@@ -278,8 +278,8 @@ mod tests {
 
     #[test]
     fn refract_from_inside_flips_the_normal() {
-        // Viewer inside glass below the surface (v·n < 0), small angle: exits upward... no:
-        // v points into the glass (−z side); T points out to the +z side.
+        // The viewer is inside the glass, below the surface (v·n < 0, v on the −z side), near
+        // normal incidence: T leaves the glass on the +z side.
         let v = Vec3::new(0.1, 0.0, -1.0).normalize();
         let t = refract(v, Vec3::Z, ior::GLASS, 1.0).unwrap();
         assert!(t.z > 0.0);

@@ -93,7 +93,7 @@ impl Shader for HallShader {
     }
 }
 
-/// The lecture's assignment equation (Phong highlights in Whitted's tree):
+/// Whitted's equation with Phong highlights:
 /// I = ks Σ IL Cs cos^n φ + kd Σ IL Cd cos θ + ks Ir Cs + kt It Ct + kd Ia Cd.
 ///
 /// Cs and Ct are the material's Fsr and Fst taken at normal incidence (so a constant Fresnel is

@@ -91,7 +91,7 @@ impl U<'_> {
         let s = (1.0 - c * c).max(0.0).sqrt();
         (c * axis.normalize() + s * (phi.cos() * t1 + phi.sin() * t2)).as_vec3()
     }
-    /// A pair of indices: the lecture's media both ways, random, or nearly matched.
+    /// A pair of indices: the crate's table of media both ways, random, or nearly matched.
     fn indices(&mut self) -> (f32, f32) {
         const P: [(f32, f32); 8] = [
             (1.0, 1.52),
@@ -174,7 +174,7 @@ impl U<'_> {
             4 => Material::mirror(),
             5 => Material::gold(),
             6 => Material::aluminium(),
-            7 => Material::assignment(
+            7 => Material::phong(
                 self.next() as f32,
                 self.color(0.0, 1.0),
                 self.color(0.0, 1.0),

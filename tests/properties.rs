@@ -3,7 +3,7 @@
 //! Every property runs at least 4096 cases over wide ranges. Directions are drawn by their
 //! cosine to the normal (uniform, log-uniform down to 1e-7, and the exact values 0 and ±1), on
 //! both sides of the surface, so grazing geometry is sampled on purpose rather than by luck.
-//! Convention (DESIGN.md): every direction points away from the surface.
+//! Convention (the crate docs): every direction points away from the surface.
 //!
 //! Tolerances are stated in units of `EPS` = f32::EPSILON (2⁻²³, two rounding errors).
 
@@ -77,7 +77,7 @@ fn normal_and_dir() -> impl Strategy<Value = (Vec3, Vec3)> {
         .prop_map(|(n, c, phi)| (n, around(n, c, phi)))
 }
 
-/// A refractive index: the lecture's table and a continuous range, including 1 exactly.
+/// A refractive index: the crate's index table and a continuous range, including 1 exactly.
 fn eta() -> impl Strategy<Value = f32> {
     prop_oneof![
         3 => 1.0f32..3.0,

@@ -3,7 +3,7 @@
 //! input. Each test asserts the value the doc comments in `src/` promise, and that no NaN or
 //! infinity comes out of finite input.
 //!
-//! Convention (DESIGN.md): every direction points away from the surface.
+//! Convention (the crate docs): every direction points away from the surface.
 
 use glam::Vec3;
 use hall::fresnel::{
@@ -45,7 +45,7 @@ fn materials() -> Vec<Material> {
         Material::glass(),
         Material::water(),
         Material::diamond(),
-        Material::assignment(0.6, Rgb::WHITE, Rgb::new(1.0, 0.0, 0.0), 20.0),
+        Material::phong(0.6, Rgb::WHITE, Rgb::new(1.0, 0.0, 0.0), 20.0),
         Material {
             kdr: 0.3,
             ksr: 0.3,

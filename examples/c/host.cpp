@@ -545,7 +545,7 @@ void tracing() {
     CHECK(hall_trace_batch(tracer.get(), scene.get(), nullptr, 0, nullptr, &err) ==
           HALL_STATUS_OK);  // an empty batch
 
-    // The lecture's Phong shader traces too.
+    // The Phong shader traces too.
     hall_settings phong = hall_settings_default();
     phong.shader = HALL_SHADER_PHONG;
     Tracer phong_tracer = make_tracer(&phong);

@@ -14,7 +14,7 @@ use glam::Vec3;
 #[repr(u32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum hall_fresnel_kind {
-    /// The lecture's constant color: `color`.
+    /// A constant color: `color`.
     Constant = 0,
     /// Schlick's approximation with F0 from the indices.
     Schlick = 1,
