@@ -178,7 +178,7 @@ enum hall_fresnel_kind
   : uint32_t
 #endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
  {
-  // The lecture's constant color: `color`.
+  // A constant color: `color`.
   HALL_FRESNEL_KIND_CONSTANT = 0,
   // Schlick's approximation with F0 from the indices.
   HALL_FRESNEL_KIND_SCHLICK = 1,
