@@ -1,11 +1,21 @@
 //! The committed C header is what cbindgen generates from src/ffi, byte for byte.
-//! `HALL_BLESS=1 cargo test --all-features --test header` rewrites include/hall.h.
+//! `HALL_BLESS=1 cargo test -p hall-tools --test header` rewrites include/hall.h. (In the
+//! `tools` package so that cbindgen, and the syn it pulls in, builds only for this test.)
 
+use core::ffi::CStr;
 use std::path::Path;
+
+#[path = "../../tests/common/mod.rs"]
+mod common;
+
+/// hall's directory (the repository root), which cbindgen reads as a crate.
+fn hall_dir() -> &'static Path {
+    common::root()
+}
 
 #[test]
 fn committed_header_matches_generated() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = hall_dir();
     let config = cbindgen::Config::from_file(dir.join("cbindgen.toml")).expect("cbindgen.toml");
     let bindings = cbindgen::Builder::new()
         .with_crate(dir)
@@ -28,18 +38,25 @@ fn committed_header_matches_generated() {
         let first = c.lines().zip(g.lines()).position(|(a, b)| a != b);
         panic!(
             "include/hall.h is stale (first difference at line {}); regenerate with \
-             HALL_BLESS=1 cargo test --all-features --test header",
+             HALL_BLESS=1 cargo test -p hall-tools --test header",
             first.map_or(c.lines().count().min(g.lines().count()), |i| i) + 1
         );
     }
 }
 
-/// The version macros in the header follow Cargo.toml.
+/// The version macros in the header follow hall's Cargo.toml, as the library reports it (this
+/// package's own version is not hall's).
 #[test]
 fn header_version_matches_the_crate() {
-    let h = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/hall.h"))
-        .unwrap();
-    let v: Vec<&str> = env!("CARGO_PKG_VERSION").split('.').collect();
+    let h = std::fs::read_to_string(hall_dir().join("include/hall.h")).unwrap();
+    // SAFETY: hall_version returns a static NUL-terminated string, never NULL.
+    let version = unsafe { CStr::from_ptr(hall::ffi::hall_version()) };
+    let v: Vec<&str> = version.to_str().unwrap().split('.').collect();
+    assert_eq!(
+        v.len(),
+        3,
+        "hall_version() is MAJOR.MINOR.PATCH: {version:?}"
+    );
     for (name, value) in ["MAJOR", "MINOR", "PATCH"].iter().zip(v) {
         let line = format!("#define HALL_VERSION_{name} {value}");
         assert!(h.contains(&line), "include/hall.h lacks `{line}`");
@@ -51,8 +68,7 @@ fn header_version_matches_the_crate() {
 /// crate types unless cbindgen.toml excludes them).
 #[test]
 fn header_declares_only_prefixed_names() {
-    let h = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/hall.h"))
-        .unwrap();
+    let h = std::fs::read_to_string(hall_dir().join("include/hall.h")).unwrap();
     let ident = |s: &str| -> String {
         s.trim_start_matches(['*', '('])
             .chars()
