@@ -4,7 +4,8 @@
 //! has weight 2^-depth > 0, so at depth 32 with ε = 0 the full tree would hold 2^33 − 1 rays; the
 //! default budget (65,536 rays) ends it.
 //!
-//! `cargo bench --bench budget`; `cargo test --benches` runs it once as a smoke test.
+//! `cargo bench -p hall-tools --bench budget` (the benches belong to the `tools` package);
+//! `cargo test -p hall-tools --benches` runs it once as a smoke test.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hall::shapes::{ListScene, Plane, Shape, Sky, Surface};

@@ -1,7 +1,7 @@
 //! The cost of crossing the C boundary: each C entry point beside its Rust twin.
 //! The two ray-tree paths are checked to agree bit for bit before they are timed.
 //!
-//! `cargo bench --features capi,reference --bench capi`; `cargo test --benches` runs each bench
+//! `cargo bench -p hall-tools --bench capi`; `cargo test -p hall-tools --benches` runs each bench
 //! once as a smoke test. The ray-tree pair traces the same 192 pixels of the default scene
 //! twice: through `Tracer::trace` on the Rust `ListScene`, and through `hall_trace` with C
 //! callbacks (`extern "C"` functions here) that wrap the very same `ListScene`, so the
@@ -50,8 +50,8 @@ fn config() -> Criterion {
         .measurement_time(Duration::from_secs(3))
 }
 
-/// `cargo test --benches` runs the harness without `--bench`: criterion then runs each bench
-/// once, and the measurements made here outside criterion are kept short.
+/// `cargo test -p hall-tools --benches` runs the harness without `--bench`: criterion then runs
+/// each bench once, and the measurements made here outside criterion are kept short.
 fn smoke_mode() -> bool {
     !std::env::args().any(|a| a == "--bench")
 }

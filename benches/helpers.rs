@@ -1,6 +1,7 @@
 //! The vector helpers, each Fresnel, each attenuation and each specular-power method.
 //!
-//! `cargo bench --bench helpers`; `cargo test --benches` runs each once as a smoke test.
+//! `cargo bench -p hall-tools --bench helpers` (the benches belong to the `tools` package);
+//! `cargo test -p hall-tools --benches` runs each once as a smoke test.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hall::fresnel::{

@@ -1,6 +1,7 @@
 //! Each term of the equation, and local shading with 1, 4 and 16 lights for each power method.
 //!
-//! `cargo bench --bench shading`; `cargo test --benches` runs each once as a smoke test.
+//! `cargo bench -p hall-tools --bench shading` (the benches belong to the `tools` package);
+//! `cargo test -p hall-tools --benches` runs each once as a smoke test.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hall::light::LightSample;

@@ -2,7 +2,8 @@
 //! configurations, with and without the six-term breakdowns, and the f64 reference), and the
 //! default render (color only) on 1 and 2 threads.
 //!
-//! `cargo bench --bench trace`; `cargo test --benches` runs each once as a smoke test.
+//! `cargo bench -p hall-tools --bench trace` (the benches belong to the `tools` package);
+//! `cargo test -p hall-tools --benches` runs each once as a smoke test.
 //! Per-pixel benches trace a fixed 16 × 12 grid of pixels spread over a 320 × 240 image and
 //! report the time of the whole set (192 pixels) with a per-pixel throughput.
 
