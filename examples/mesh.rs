@@ -7,9 +7,10 @@
 //! Prints rays by kind, time, rays per second, and the share of the frame spent in the
 //! intersector (the `Scene` calls, timed) against hall (everything else: tree, shading).
 //!
-//! `cargo run --release --example mesh -- [--size WxH] [--samples N] [--output PATH]
-//! [--threads N]`: one thread by default, which also measures the time split; more threads
-//! share one `Tracer` (it is `Sync`) and render the same image bit for bit.
+//! `cargo run --release -p hall-tools --example mesh -- [--size WxH] [--samples N]
+//! [--output PATH] [--threads N]` (the `tools` package builds it, for obvhs): one thread by
+//! default, which also measures the time split; more threads share one `Tracer` (it is `Sync`)
+//! and render the same image bit for bit.
 
 #[allow(dead_code)]
 #[path = "support/mod.rs"]

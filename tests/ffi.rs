@@ -9,8 +9,8 @@
 //! `rust_settings`, `rust_hit`), and the C scene callbacks have a Rust [`Scene`] twin that
 //! answers every ray as they do.
 //!
-//! `cargo test --features capi,reference --test ffi`; under Miri the property tests run a handful
-//! of cases and the rendered image is a few pixels.
+//! `cargo test -p hall-tools --test ffi` (built by the `tools` package, which has proptest); under
+//! Miri the property tests run a handful of cases and the rendered image is a few pixels.
 
 use core::cell::Cell;
 use core::ffi::{CStr, c_void};
@@ -3178,11 +3178,20 @@ fn scene_bytes_counts_the_prepared_tables() {
     assert_eq!(b - a, (n - 1) * size_of::<Material>() + size_of::<Light>());
 }
 
+/// hall's version, from its manifest: this file is built by the `tools` package, whose own
+/// `CARGO_PKG_VERSION` is not hall's.
+fn manifest_version() -> &'static str {
+    include_str!("../Cargo.toml")
+        .lines()
+        .find_map(|l| l.strip_prefix("version = \"")?.strip_suffix('"'))
+        .expect("Cargo.toml's package version")
+}
+
 #[test]
 fn version_is_the_crate_version() {
     // SAFETY: a static NUL-terminated string.
     let v = unsafe { CStr::from_ptr(hall_version()) };
-    assert_eq!(v.to_str().unwrap(), env!("CARGO_PKG_VERSION"));
+    assert_eq!(v.to_str().unwrap(), manifest_version());
     assert_eq!(hall_abi_version(), HALL_ABI_VERSION);
     assert_eq!(HALL_ABI_VERSION, 1);
     for s in 0..=7 {

@@ -22,8 +22,9 @@
 //! ray within 1e-5 of its critical angle (where TIR switches the ray weights and the Phong-like
 //! transmitted lobe on or off).
 //!
-//! Run `cargo test --all-features --test oracle -- --nocapture measure` to print the measured
-//! maximum errors and the largest error/bound ratios.
+//! Run `cargo test -p hall-tools --test oracle -- --nocapture measure` (the `tools` package builds
+//! this file, for proptest) to print the measured maximum errors and the largest error/bound
+//! ratios.
 
 use glam::{DVec3, Vec3};
 use hall::reference::{self as r, Attenuation64, Fresnel64, Material64, Rgb64};

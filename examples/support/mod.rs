@@ -1,5 +1,5 @@
-//! Support code shared by `examples/mesh.rs` and the tests that render meshes
-//! (`tests/mesh.rs`, `tests/embree.rs`): triangle meshes with per-vertex normals, a
+//! Support code shared by `examples/mesh.rs`, the tests that render meshes (`tests/mesh.rs`,
+//! `tools/tests/embree.rs`) and `benches/capi.rs`: triangle meshes with per-vertex normals, a
 //! [`hall::Scene`] over them built on the `obvhs` BVH crate, and the scene that both real hosts
 //! (this Rust one and the Embree C++ one, `examples/embree/host.cpp`) build in code.
 //!
