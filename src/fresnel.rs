@@ -357,4 +357,47 @@ mod tests {
         let t = d.transmittance(0.3, 1.0, 1.5);
         assert_relative_eq!(r.r + t.r, 1.0, epsilon = 1e-7);
     }
+
+    // cargo-mutants on 5c8227f: the sign handling of Complex::sqrt and the zero test of
+    // Complex::div are reached by fresnel_conductor only where their outcomes cannot show (a
+    // root with a negative imaginary part needs κ < 0; a purely imaginary divisor arises at
+    // grazing incidence, where every quotient has modulus 1), so they are tested here, against
+    // roots and quotients worked by hand.
+    #[test]
+    fn complex_sqrt_is_the_principal_root_in_every_quadrant() {
+        let cases = [
+            ((3.0, 4.0), (2.0, 1.0)),
+            ((3.0, -4.0), (2.0, -1.0)),
+            ((-3.0, 4.0), (1.0, 2.0)),
+            ((-3.0, -4.0), (1.0, -2.0)),
+            ((0.0, 2.0), (1.0, 1.0)),
+            ((0.0, -2.0), (1.0, -1.0)),
+            ((-4.0, 0.0), (0.0, 2.0)),
+            ((4.0, 0.0), (2.0, 0.0)),
+            ((0.0, 0.0), (0.0, 0.0)),
+        ];
+        for ((re, im), (sr, si)) in cases {
+            let s = Complex::new(re, im).sqrt();
+            // Bit for bit: the root of x + 0i is √x + 0i, with the zero's sign.
+            assert_eq!(
+                (s.re.to_bits(), s.im.to_bits()),
+                (f32::to_bits(sr), f32::to_bits(si)),
+                "sqrt({re} + {im}i) = {} + {}i",
+                s.re,
+                s.im
+            );
+        }
+    }
+
+    #[test]
+    fn complex_div_by_an_imaginary_number() {
+        // (1 + 0i)/(0 + 2i) = −0.5i; (3 + 4i)/(0 − 1i) = −4 + 3i.
+        let q = Complex::real(1.0).div(Complex::new(0.0, 2.0));
+        assert_eq!((q.re, q.im), (0.0, -0.5));
+        let q = Complex::new(3.0, 4.0).div(Complex::new(0.0, -1.0));
+        assert_eq!((q.re, q.im), (-4.0, 3.0));
+        // Division by zero gives 1, not NaN.
+        let q = Complex::new(3.0, 4.0).div(Complex::new(0.0, 0.0));
+        assert_eq!((q.re, q.im), (1.0, 0.0));
+    }
 }

@@ -321,4 +321,17 @@ mod tests {
         assert_eq!(transmission_half_vector(v, Vec3::X, 1.0, 1.5), None);
         assert_eq!(transmission_half_vector(v, -v, 1.0, f32::NAN), None);
     }
+
+    // cargo-mutants on 5c8227f: `sin2_t < 1.0` → `<=` survived. sin²θ_t = 1 exactly (grazing
+    // transmission) is on the TIR side of the shared predicate, as documented; the public
+    // callers return before reaching it with matched indices, so it is tested here.
+    #[test]
+    fn the_tir_predicate_includes_sin2_t_equal_to_one() {
+        assert_eq!(cos_transmitted(0.0, 1.0), None);
+        assert_eq!(
+            cos_transmitted(0.0, 1.0 - f32::EPSILON / 2.0).map(|c| c > 0.0),
+            Some(true)
+        );
+        assert_eq!(cos_transmitted(1.0, 2.0), Some(1.0));
+    }
 }

@@ -382,3 +382,200 @@ fn validate_refuses_bad_conductors_and_attenuations() {
         }
     }
 }
+
+// src/offset.rs, cargo-mutants on 5c8227f: the constants of Wächter & Binder's offset (1/32,
+// 1/65536, 256 ulps) and its sign handling were never pinned: `1.0 / 32.0` → `1.0 * 32.0` or
+// `1.0 % 32.0`, `INT_SCALE * n` → `INT_SCALE / n`, `p < 0.0` → `<=` or `==`, `-of` → `of`,
+// `p.abs() < ORIGIN` → `<=` and `FLOAT_SCALE * n` → `+` all survived. Expected values are the
+// method's definition written out by hand: 256·n ulps of the coordinate's own binade above 1/32,
+// n/65536 below it.
+#[test]
+fn wachter_binder_moves_by_256_n_ulps_and_by_n_over_65536_near_the_origin() {
+    use hall::offset::offset_ray_origin;
+    let at = |p: f32, n: Vec3| offset_ray_origin(Vec3::splat(p), n);
+    // 2.0 along a normal of 0.5 per unit in x: 128 ulps of [2, 4), 2^-22 each.
+    let n = Vec3::new(0.5, -0.5, 0.5f32.sqrt());
+    let q = at(2.0, n);
+    assert_eq!(q.x, 2.0 + 128.0 * 2f32.powi(-22));
+    assert_eq!(q.y, 2.0 - 128.0 * 2f32.powi(-23)); // down into [1, 2), where an ulp is 2^-23
+    assert_eq!(q.z, 2.0 + 181.0 * 2f32.powi(-22)); // 256·0.7071 = 181.02, truncated
+    // A negative coordinate moves the same way along n (toward +∞ for n > 0).
+    let q = at(-2.0, n);
+    assert_eq!(q.x, -2.0 + 128.0 * 2f32.powi(-23));
+    assert_eq!(q.y, -2.0 - 128.0 * 2f32.powi(-22));
+    // Exactly 1/32 is on the ulp side: 256 ulps of [2^-5, 2^-4), 2^-28 each, = 2^-20.
+    let q = at(1.0 / 32.0, Vec3::Z);
+    assert_eq!(q.z, 1.0 / 32.0 + 2f32.powi(-20));
+    assert_eq!(q.x, 1.0 / 32.0, "a zero normal component moves nothing");
+    // Below 1/32 the offset is absolute: n/65536, for either sign of p and n.
+    for (p, nz) in [
+        (0.01f32, 1.0f32),
+        (0.01, -1.0),
+        (-0.02, 1.0),
+        (-0.02, -0.6),
+        (0.0, 0.8),
+    ] {
+        let n = Vec3::new(0.0, (1.0 - nz * nz).sqrt(), nz);
+        let q = at(p, n);
+        assert_eq!(q.z, p + nz / 65536.0, "p = {p}, n_z = {nz}");
+        assert_eq!(q.y, p + n.y / 65536.0, "p = {p}, n_y = {}", n.y);
+    }
+    // Just above 1/32 the ulp offset applies: 0.04 + 256 ulps of [2^-5, 2^-4).
+    assert_eq!(at(0.04, Vec3::Z).z, 0.04 + 2f32.powi(-20));
+}
+
+// src/offset.rs `in_range` → `true` and its `&` → `|`: a coordinate beyond MAX_COORDINATE
+// (or NaN) in any one component must fail the check.
+#[test]
+fn in_range_refuses_any_one_coordinate_beyond_the_limit() {
+    use hall::offset::{MAX_COORDINATE, in_range};
+    assert!(in_range(Vec3::splat(MAX_COORDINATE)));
+    assert!(in_range(Vec3::splat(-MAX_COORDINATE)));
+    for bad in [2e30, -2e30, f32::INFINITY, f32::NAN] {
+        assert!(!in_range(Vec3::new(bad, 0.0, 0.0)), "x = {bad}");
+        assert!(!in_range(Vec3::new(0.0, bad, 0.0)), "y = {bad}");
+        assert!(!in_range(Vec3::new(0.0, 0.0, bad)), "z = {bad}");
+    }
+}
+
+// src/fresnel.rs, cargo-mutants on 5c8227f. Invalid indices give 1 whatever the cosine, NaN
+// included (`||` → `&&` in the index checks of fresnel_dielectric, f0_from_indices and
+// fresnel_schlick_dielectric let one bad index through, and a NaN cosine or the F0 formula then
+// gave NaN or ∞).
+#[test]
+fn invalid_indices_give_one_whatever_the_cosine() {
+    use hall::fresnel::{f0_from_indices, fresnel_dielectric, fresnel_schlick_dielectric};
+    for bad in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+        for (a, b) in [(bad, 1.5f32), (1.5, bad), (1.0, bad), (bad, 1.0)] {
+            assert_eq!(f0_from_indices(a, b), 1.0, "F0({a}, {b})");
+            for c in [f32::NAN, 0.5, 1.0] {
+                assert_eq!(
+                    fresnel_dielectric(c, a, b),
+                    1.0,
+                    "dielectric({c}, {a}, {b})"
+                );
+                assert_eq!(
+                    fresnel_schlick_dielectric(c, a, b),
+                    1.0,
+                    "Schlick({c}, {a}, {b})"
+                );
+            }
+        }
+    }
+}
+
+// fresnel_schlick_dielectric: `None if c.is_nan()` → `false` turned a NaN cosine from the dense
+// side into 1 (NaN in, NaN out, as documented).
+#[test]
+fn schlick_from_the_dense_side_keeps_nan() {
+    use hall::fresnel::fresnel_schlick_dielectric;
+    assert!(fresnel_schlick_dielectric(f32::NAN, 1.5, 1.0).is_nan());
+    assert!(fresnel_schlick_dielectric(f32::NAN, 1.0, 1.5).is_nan());
+}
+
+// fresnel_conductor: the validity check's `&&` → `||` (each of the three), the cosine clamp's
+// `>` → `==`, and the |η| > 1e18 shortcut's `||` → `&&`.
+#[test]
+fn conductor_input_checks_clamp_and_huge_index() {
+    // Invalid input gives 1 at every cosine (a negative κ would give a value below 1: at
+    // normal incidence ((η−1)² + κ²)/((η+1)² + κ²) = 0.172 for η = 1.5, κ = ±1).
+    for c in [1.0, 0.6, 0.2] {
+        assert_eq!(fresnel_conductor(c, 1.0, 1.5, -1.0), 1.0, "κ < 0 at {c}");
+        assert_eq!(
+            fresnel_conductor(c, 1.0, 1.5, f32::NAN),
+            1.0,
+            "κ NaN at {c}"
+        );
+        assert_eq!(
+            fresnel_conductor(c, 1.0, 1.5, f32::INFINITY),
+            1.0,
+            "κ ∞ at {c}"
+        );
+        for bad in [-1.0, 0.0, f32::NAN, f32::INFINITY] {
+            assert_eq!(
+                fresnel_conductor(c, bad, 1.5, 1.0),
+                1.0,
+                "η_i = {bad} at {c}"
+            );
+            assert_eq!(fresnel_conductor(c, 1.0, bad, 1.0), 1.0, "η = {bad} at {c}");
+            assert_eq!(
+                fresnel_conductor(c, 1.0, bad, 0.0),
+                1.0,
+                "η = {bad}, κ = 0 at {c}"
+            );
+        }
+    }
+    // |cos_i| above 1 (rounding) is clamped to 1: normal incidence, 17/25 for η = 2, κ = 4.
+    for c in [1.5, -1.5, 1.0 + f32::EPSILON] {
+        let f = fresnel_conductor(c, 1.0, 2.0, 4.0);
+        assert!((f - 0.68).abs() < 1e-6, "cos {c}: {f}");
+    }
+    // A relative index above 1e18 is total reflection, exactly, even at cosines so small that
+    // the formula would give 1 − 2e-7 (η·cos = 1e7 at cos 1e-12, η = 1e19).
+    assert_eq!(fresnel_conductor(1e-12, 1.0, 1e19, 0.0), 1.0);
+    assert_eq!(fresnel_conductor(1e-12, 1.0, 1e19, 1e19), 1.0);
+}
+
+// Fresnel::depends_on_angle → `true`: only the constant is independent of the angle.
+#[test]
+fn only_the_constant_fresnel_is_independent_of_the_angle() {
+    assert!(!Fresnel::Constant(Rgb::splat(0.3)).depends_on_angle());
+    assert!(!Fresnel::Constant(Rgb::BLACK).depends_on_angle());
+    for f in [
+        Fresnel::Schlick,
+        Fresnel::SchlickF0(Rgb::splat(0.04)),
+        Fresnel::Dielectric,
+        Fresnel::Conductor {
+            eta: Rgb::splat(0.2),
+            k: Rgb::splat(3.0),
+        },
+    ] {
+        assert!(f.depends_on_angle(), "{f:?}");
+    }
+}
+
+// src/optics.rs `normalize`, cargo-mutants on 5c8227f: the slow path (squared length outside
+// [1e-30, 1e30]) had no test of its own: its guard (`!` deleted, `>` → `==` or `<`, `&&` → `||`)
+// and its scaling (`v / m` → `v * m` or `v % m`) all survived.
+#[test]
+fn normalize_scales_tiny_and_huge_vectors_and_refuses_infinite_ones() {
+    use hall::optics::normalize;
+    for s in [1e-20f32, 1e-38, 1e-44, 1e20, 1e35, -1e-20, -1e35] {
+        let u = normalize(Vec3::new(3.0 * s, 4.0 * s, 0.0)).unwrap_or_else(|| panic!("{s}"));
+        let want = Vec3::new(0.6, 0.8, 0.0) * s.signum();
+        // 1e-44 is a subnormal (3e-44 and 4e-44 hold a few bits only): 3·ulp off at worst.
+        let tol = if s.abs() < 1e-40 { 0.05 } else { 1e-6 };
+        assert!((u - want).abs().max_element() < tol, "scale {s}: {u}");
+        assert!(
+            (u.length() - 1.0).abs() < 1e-6,
+            "scale {s}: |u| = {}",
+            u.length()
+        );
+    }
+    assert_eq!(
+        normalize(Vec3::new(f32::MAX, f32::MAX, 0.0)).map(|u| u.z),
+        Some(0.0)
+    );
+    assert_eq!(normalize(Vec3::ZERO), None);
+    assert_eq!(normalize(Vec3::new(f32::INFINITY, 1.0, 0.0)), None);
+    assert_eq!(normalize(Vec3::new(0.0, f32::NEG_INFINITY, 1e-25)), None);
+    assert_eq!(normalize(Vec3::new(f32::NAN, 1e-25, 0.0)), None);
+    assert_eq!(normalize(Vec3::new(1e-25, f32::NAN, 0.0)), None);
+}
+
+// src/optics.rs `refract`: at matched indices NaN in `v` or `n` must give None (`&&` → `||`
+// returned `Some(-v)`).
+#[test]
+fn refract_at_matched_indices_refuses_nan() {
+    let v = Vec3::new(0.6, 0.8, 0.0);
+    assert_eq!(refract(v, Vec3::Y, 1.5, 1.5), Some(-v));
+    assert_eq!(refract(v, Vec3::new(f32::NAN, 1.0, 0.0), 1.5, 1.5), None);
+    assert_eq!(
+        refract(Vec3::new(0.6, f32::NAN, 0.0), Vec3::Y, 1.5, 1.5),
+        None
+    );
+    assert_eq!(
+        refract(v, Vec3::new(0.0, f32::INFINITY, 0.0), 1.5, 1.5),
+        None
+    );
+}
