@@ -579,3 +579,90 @@ fn refract_at_matched_indices_refuses_nan() {
         None
     );
 }
+
+// src/optics.rs `refract`, cargo-mutants on 5c8227f: three survivors.
+// - `cos_i < 0.0` → `<=`: at grazing incidence (n·v = +0) v counts as on n's side, the limit
+//   of n·v → 0⁺, so T leaves through the back of n.
+// - `!l2.is_finite() || l2 == 0.0` → `&&`: an infinite v gave Some(NaN) instead of None.
+// - `(l2 − 1).abs() > 1e-4` with `−` → `+` or `/`: every T renormalized, where the documented
+//   behaviour keeps the exact formula for ordinary indices (only η's amplified rounding is
+//   renormalized). The formula is written out here: T = −η(v − c·n) − cos_t·n, cos_t in f64.
+#[test]
+fn refract_keeps_the_exact_formula_and_its_conventions() {
+    let t = refract(Vec3::X, Vec3::Y, 1.0, 1.5).unwrap();
+    assert!(
+        t.y < 0.0 && t.x < 0.0,
+        "grazing from the front goes through the back: {t}"
+    );
+    assert_eq!(
+        refract(Vec3::new(0.0, f32::INFINITY, 0.0), Vec3::Y, 1.0, 1.5),
+        None
+    );
+    assert_eq!(
+        refract(Vec3::new(f32::INFINITY, 1.0, 0.0), Vec3::Y, 1.0, 1.5),
+        None
+    );
+    let mut renormalized_would_differ = 0;
+    for (x, y, z) in [
+        (0.3f32, 0.9f32, 0.1f32),
+        (0.7, 0.2, -0.4),
+        (-0.1, 0.5, 0.8),
+        (0.9, 0.05, 0.3),
+    ] {
+        let v = Vec3::new(x, y, z).normalize();
+        for (ei, et) in [(1.0f32, 1.5f32), (1.5, 1.0), (1.0, 2.417), (1.33, 1.0)] {
+            let c = v.y;
+            let eta = ei / et;
+            let s2 = f64::from(eta).powi(2) * (1.0 - f64::from(c).powi(2));
+            if s2 >= 1.0 {
+                continue;
+            }
+            let cos_t = (1.0 - s2).sqrt() as f32;
+            let want = -eta * (v - c * Vec3::Y) - cos_t * Vec3::Y;
+            assert_eq!(
+                refract(v, Vec3::Y, ei, et),
+                Some(want),
+                "v = {v}, {ei} → {et}"
+            );
+            if want / want.length_squared().sqrt() != want {
+                renormalized_would_differ += 1;
+            }
+        }
+    }
+    // 2 of the 16 cases here have |T|² ≠ 1 in f32 and so would change if renormalized.
+    assert!(renormalized_would_differ > 0, "{renormalized_would_differ}");
+}
+
+// src/optics.rs `transmission_half_vector`: the facet test `h·l > 0 && h·v < 0` with `>` → `>=`
+// or `<` → `<=` survived. Exactly at the edge of the transmitted lobe, −L·V = min(η)/max(η),
+// there is no facet; these two light directions (found by search) land on it in f32 exactly,
+// with h·l = 0 and h·v = 0 respectively.
+#[test]
+fn no_transmitted_facet_exactly_at_the_edge_of_the_lobe() {
+    use hall::transmission_half_vector;
+    let l = Vec3::new(f32::from_bits(0x3f29_53fd), 0.0, -0.75); // 0.66143781, −L·V = 1.5/2
+    assert_eq!(transmission_half_vector(Vec3::Z, l, 2.0, 1.5), None);
+    let l = Vec3::new(f32::from_bits(0x3f5d_b3d7), 0.0, -0.5); // 0.86602539, −L·V = 1/2
+    assert_eq!(transmission_half_vector(Vec3::Z, l, 1.0, 2.0), None);
+    // Just inside the lobe there is one.
+    let l = Vec3::new(0.6, 0.0, -0.8);
+    assert!(transmission_half_vector(Vec3::Z, l, 2.0, 1.5).is_some());
+    assert!(transmission_half_vector(Vec3::Z, l, 1.0, 2.0).is_some());
+}
+
+// src/shading.rs `Terms::to_array` and `Terms::from_array` → `Default::default()` survived:
+// the order is that of `Terms::NAMES`.
+#[test]
+fn terms_arrays_follow_the_names() {
+    use hall::Terms;
+    let a: [Rgb; 6] = core::array::from_fn(|i| Rgb::new(i as f32, 10.0 + i as f32, -1.0));
+    let t = Terms::from_array(a);
+    assert_eq!(t.specular_reflection_lights, a[0]);
+    assert_eq!(t.specular_transmission_lights, a[1]);
+    assert_eq!(t.diffuse_lights, a[2]);
+    assert_eq!(t.specular_reflection_surfaces, a[3]);
+    assert_eq!(t.specular_transmission_surfaces, a[4]);
+    assert_eq!(t.ambient, a[5]);
+    assert_eq!(t.to_array(), a);
+    assert_eq!(Terms::NAMES.len(), 6);
+}
