@@ -666,3 +666,53 @@ fn terms_arrays_follow_the_names() {
     assert_eq!(t.to_array(), a);
     assert_eq!(Terms::NAMES.len(), 6);
 }
+
+// src/shading.rs `light_terms_with`, cargo-mutants on 5c8227f: `n_dot_l > 0.0` → `>=` and
+// `n_dot_l < 0.0` → `<=` survived. A light exactly on the horizon (N·L = 0) lights neither side:
+// every term is zero, though its lobes there are not (a broad highlight, and a Phong-like
+// transmitted lobe, which only looks at the refracted ray and L).
+#[test]
+fn a_light_on_the_horizon_gives_no_terms() {
+    use hall::shading::light_terms;
+    use hall::{LightSample, ShadingGeometry, TransmissionLobe};
+    let mut m = Material::glass();
+    (m.n, m.n_t, m.kdr, m.fdr) = (4.0, 4.0, 0.5, Rgb::splat(0.8));
+    let mut phong = m;
+    phong.transmission_lobe = TransmissionLobe::Phong;
+    let mut lit = 0;
+    for m in [Material::plastic(Rgb::splat(0.5)), m, phong] {
+        for v in [Vec3::Z, Vec3::new(-0.6, 0.0, 0.8), Vec3::new(0.6, 0.0, 0.8)] {
+            let g = ShadingGeometry {
+                n: Vec3::Z,
+                v,
+                eta_v: 1.0,
+                eta_t: 1.5,
+            };
+            for l in [Vec3::X, -Vec3::X, Vec3::Y] {
+                let at = |l: Vec3| {
+                    let s = LightSample {
+                        l,
+                        distance: 1.0,
+                        intensity: Rgb::WHITE,
+                    };
+                    light_terms(&m, &g, &s)
+                };
+                let t = at(l);
+                assert_eq!(t.diffuse, Rgb::BLACK, "{l} seen from {v}");
+                assert_eq!(t.specular_reflection, Rgb::BLACK, "{l} seen from {v}");
+                assert_eq!(t.specular_transmission, Rgb::BLACK, "{l} seen from {v}");
+                // A hair above or below the horizon the same light does shade: the test above
+                // is about the boundary, not an unlit configuration.
+                let up = at((l + 1e-3 * Vec3::Z).normalize());
+                let down = at((l - 1e-3 * Vec3::Z).normalize());
+                if !(up.specular_reflection + up.diffuse).is_black() {
+                    lit += 1;
+                }
+                if !down.specular_transmission.is_black() {
+                    lit += 1;
+                }
+            }
+        }
+    }
+    assert!(lit >= 10, "{lit}");
+}
