@@ -667,13 +667,14 @@ fn terms_arrays_follow_the_names() {
     assert_eq!(Terms::NAMES.len(), 6);
 }
 
-// src/shading.rs `light_terms_with`, cargo-mutants on 5c8227f: `n_dot_l > 0.0` → `>=` and
-// `n_dot_l < 0.0` → `<=` survived. A light exactly on the horizon (N·L = 0) lights neither side:
+// src/shading.rs `light_terms_with`, `specular_reflection_from_lights_with` and
+// `specular_transmission_from_lights_with`, cargo-mutants on 5c8227f: `N·L > 0` → `>=` and
+// `N·L < 0` → `<=` survived. A light exactly on the horizon (N·L = 0) lights neither side:
 // every term is zero, though its lobes there are not (a broad highlight, and a Phong-like
 // transmitted lobe, which only looks at the refracted ray and L).
 #[test]
 fn a_light_on_the_horizon_gives_no_terms() {
-    use hall::shading::light_terms;
+    use hall::shading::{self, light_terms};
     use hall::{LightSample, ShadingGeometry, TransmissionLobe};
     let mut m = Material::glass();
     (m.n, m.n_t, m.kdr, m.fdr) = (4.0, 4.0, 0.5, Rgb::splat(0.8));
@@ -698,6 +699,17 @@ fn a_light_on_the_horizon_gives_no_terms() {
                     light_terms(&m, &g, &s)
                 };
                 let t = at(l);
+                let s = [LightSample {
+                    l,
+                    distance: 1.0,
+                    intensity: Rgb::WHITE,
+                }];
+                let sums = [
+                    shading::specular_reflection_from_lights(&m, &g, &s),
+                    shading::specular_transmission_from_lights(&m, &g, &s),
+                    shading::diffuse_reflection_from_lights(&m, &g, &s),
+                ];
+                assert_eq!(sums, [Rgb::BLACK; 3], "{l} seen from {v}: the sums");
                 assert_eq!(t.diffuse, Rgb::BLACK, "{l} seen from {v}");
                 assert_eq!(t.specular_reflection, Rgb::BLACK, "{l} seen from {v}");
                 assert_eq!(t.specular_transmission, Rgb::BLACK, "{l} seen from {v}");
