@@ -728,3 +728,20 @@ fn a_light_on_the_horizon_gives_no_terms() {
     }
     assert!(lit >= 10, "{lit}");
 }
+
+// src/offset.rs `offset_by_error_bound`: `2·error·Σ|n_i|` with `*` → `/` survived (every test
+// normal was an axis, where Σ|n_i| = 1). pbrt's offset moves by 2·error·(|n_x| + |n_y| + |n_z|)
+// along n, then one ulp further away.
+#[test]
+fn error_bound_offset_scales_with_the_normals_l1_norm() {
+    use hall::offset::offset_by_error_bound;
+    let n = Vec3::new(0.6, 0.8, 0.0);
+    let q = offset_by_error_bound(Vec3::ZERO, n, 1e-3);
+    let d = 2.0 * 1e-3 * 1.4; // 2.8e-3 along n
+    assert!((q.x - 0.6 * d).abs() < 1e-9, "{q}");
+    assert!((q.y - 0.8 * d).abs() < 1e-9, "{q}");
+    assert_eq!(q.z, 0.0, "no step along a zero component");
+    let q = offset_by_error_bound(Vec3::splat(100.0), -n, 1e-3);
+    assert!((q.x - (100.0 - 0.6 * d)).abs() < 2e-5, "{q}");
+    assert!((q.y - (100.0 - 0.8 * d)).abs() < 2e-5, "{q}");
+}
