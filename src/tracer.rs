@@ -1103,8 +1103,9 @@ pub const SHADING_NORMAL_MIN_COS: f32 = 1e-3;
 /// Returns the shading normal `n` bent toward the unit viewer direction `v` so that
 /// n·v ≈ [`SHADING_NORMAL_MIN_COS`] (the smallest rotation in the plane of `n` and `v`), for an
 /// interpolated normal that faces away from the viewer although the geometric surface faces
-/// it. `None` when `n` and `v` are opposite (no plane to bend in). The tracer bends only normals
-/// with n·v ≤ 0, so it is continuous with the unbent ones.
+/// it. For `n = −v` exactly (no plane to bend in) the result is `v` itself. `None` for NaN or
+/// infinite input (the tracer then falls back to the geometric normal). The tracer bends only
+/// normals with n·v ≤ 0, so it is continuous with the unbent ones.
 #[inline]
 #[must_use]
 pub fn keep_on_viewer_side(n: Vec3, v: Vec3) -> Option<Vec3> {
