@@ -745,3 +745,42 @@ fn error_bound_offset_scales_with_the_normals_l1_norm() {
     assert!((q.x - (100.0 - 0.6 * d)).abs() < 2e-5, "{q}");
     assert!((q.y - (100.0 - 0.8 * d)).abs() < 2e-5, "{q}");
 }
+
+// src/tracer.rs `direct_light`, cargo-mutants on 5c8227f: the shadow ray's t_max,
+// (distance − (origin − p)·L)·(1 − SHADOW_EPSILON), had survivors (`*` → `/`, either `−` → `/`):
+// with no occluder at or beyond a light, nothing noticed a shadow ray that ran past it. A lamp
+// on the ceiling is the case: the ceiling lies exactly at the light's distance and must not
+// shadow the floor it lights.
+#[test]
+fn a_light_on_the_ceiling_is_not_shadowed_by_the_ceiling() {
+    use hall::shapes::Plane;
+    let plane = |y: f32, ny: f32| {
+        Shape::Plane(Plane {
+            point: Vec3::new(0.0, y, 0.0),
+            normal: Vec3::new(0.0, ny, 0.0),
+            surface: Surface::Uniform(0),
+            extent: f32::INFINITY,
+        })
+    };
+    let room = |ceiling: bool| ListScene {
+        solids: Vec::new(),
+        shapes: if ceiling {
+            vec![plane(0.0, 1.0), plane(1.0, -1.0)]
+        } else {
+            vec![plane(0.0, 1.0)]
+        },
+        materials: Materials::new(vec![Material::matte(Rgb::splat(0.8))]).unwrap(),
+        lights: Lights::new(vec![Light::point(Vec3::new(0.0, 1.0, 0.0), Rgb::WHITE)]).unwrap(),
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::BLACK),
+    };
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    for x in [0.0f32, 0.3, 2.0, 10.0] {
+        let from = Vec3::new(x, 0.5, 0.1);
+        let lit = tracer.trace(&room(false), from, -Vec3::Y).unwrap();
+        let under = tracer.trace(&room(true), from, -Vec3::Y).unwrap();
+        assert!(lit.color.r > 0.0, "{x}");
+        assert_eq!(under.color, lit.color, "floor at x = {x}");
+        assert_eq!(under.counters.shadow, 1);
+    }
+}
