@@ -784,3 +784,92 @@ fn a_light_on_the_ceiling_is_not_shadowed_by_the_ceiling() {
         assert_eq!(under.counters.shadow, 1);
     }
 }
+
+// src/tracer.rs `Tracer::bottom` → `Default::default()` survived: no test cut a branch under
+// `Bottom::Background` or `Bottom::Ambient`. A mirror ball under a colored sky: the reflected
+// ray escapes to the sky, so cutting it at depth 0 with `Background` must give what tracing it
+// gives, and `Ambient` must add the ambient color times the same weight.
+#[test]
+fn cut_branches_return_what_the_bottom_setting_says() {
+    use hall::Bottom;
+    let sky = Rgb::new(0.2, 0.4, 0.6);
+    let ambient = Rgb::new(0.05, 0.1, 0.3);
+    let scene = ListScene {
+        solids: Vec::new(),
+        shapes: vec![Shape::Sphere(Sphere {
+            center: Vec3::ZERO,
+            radius: 1.0,
+            surface: Surface::Uniform(0),
+        })],
+        materials: Materials::new(vec![Material::mirror()]).unwrap(),
+        lights: Lights::new(Vec::<Light>::new()).unwrap(),
+        ambient,
+        sky: Sky::uniform(sky),
+    };
+    let run = |max_depth: u32, bottom: Bottom| {
+        let s = Settings {
+            max_depth,
+            bottom,
+            ..Settings::default()
+        };
+        let r = Tracer::new(s)
+            .unwrap()
+            .trace(&scene, Vec3::new(0.0, 0.0, -5.0), Vec3::Z)
+            .unwrap();
+        (r.color, r.counters.cut_by_depth)
+    };
+    let (traced, cuts) = run(1, Bottom::Black);
+    assert_eq!(cuts, 0);
+    let (black, cuts) = run(0, Bottom::Black);
+    assert_eq!(cuts, 1);
+    let (background, _) = run(0, Bottom::Background);
+    let (with_ambient, _) = run(0, Bottom::Ambient);
+    // The mirror's weight, from the traced tree: (traced − black)/sky, per channel.
+    let w = [(traced.r - black.r) / sky.r, (traced.g - black.g) / sky.g];
+    assert!(w[0] > 0.5 && (w[0] - w[1]).abs() < 1e-5, "{w:?}");
+    for (got, want) in [
+        (background.r, traced.r),
+        (background.b, traced.b),
+        (with_ambient.r, black.r + w[0] * ambient.r),
+        (with_ambient.b, black.b + w[0] * ambient.b),
+    ] {
+        assert!((got - want).abs() < 1e-6, "{got} vs {want}");
+    }
+}
+
+// src/shading.rs `specular_reflection_from_surfaces` and `specular_transmission_from_surfaces`:
+// `w.is_black() || i.is_black()` → `&&` survived. A zero weight or a black incoming intensity
+// gives exactly black, without evaluating the rest (a NaN distance or intensity from a host
+// included: the term whose coefficient is zero costs nothing and says nothing).
+#[test]
+fn a_zero_surface_term_is_black_whatever_else_comes_in() {
+    use hall::ShadingGeometry;
+    use hall::shading::{specular_reflection_from_surfaces, specular_transmission_from_surfaces};
+    let g = ShadingGeometry {
+        n: Vec3::Z,
+        v: Vec3::new(0.6, 0.0, 0.8),
+        eta_v: 1.0,
+        eta_t: 1.5,
+    };
+    let nan = Rgb::splat(f32::NAN);
+    let matte = Material::matte(Rgb::splat(0.5)); // neither reflects nor transmits
+    let glass = Material::glass();
+    assert_eq!(
+        specular_reflection_from_surfaces(&matte, &g, nan, 1.0),
+        Rgb::BLACK
+    );
+    assert_eq!(
+        specular_transmission_from_surfaces(&matte, &g, nan, 1.0),
+        Rgb::BLACK
+    );
+    assert_eq!(
+        specular_reflection_from_surfaces(&glass, &g, Rgb::BLACK, f32::NAN),
+        Rgb::BLACK
+    );
+    assert_eq!(
+        specular_transmission_from_surfaces(&glass, &g, Rgb::BLACK, f32::NAN),
+        Rgb::BLACK
+    );
+    // And with both non-zero the term is there.
+    assert!(!specular_transmission_from_surfaces(&glass, &g, Rgb::WHITE, 1.0).is_black());
+}
