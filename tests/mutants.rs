@@ -690,20 +690,14 @@ fn a_light_on_the_horizon_gives_no_terms() {
                 eta_t: 1.5,
             };
             for l in [Vec3::X, -Vec3::X, Vec3::Y] {
-                let at = |l: Vec3| {
-                    let s = LightSample {
-                        l,
-                        distance: 1.0,
-                        intensity: Rgb::WHITE,
-                    };
-                    light_terms(&m, &g, &s)
-                };
-                let t = at(l);
-                let s = [LightSample {
+                let sample = |l: Vec3| LightSample {
                     l,
                     distance: 1.0,
                     intensity: Rgb::WHITE,
-                }];
+                };
+                let at = |l: Vec3| light_terms(&m, &g, &sample(l));
+                let s = [sample(l)];
+                let t = light_terms(&m, &g, &s[0]);
                 let sums = [
                     shading::specular_reflection_from_lights(&m, &g, &s),
                     shading::specular_transmission_from_lights(&m, &g, &s),
