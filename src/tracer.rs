@@ -299,10 +299,6 @@ struct Frame {
     entering: bool,
     p: Vec3,
     error: f32,
-    /// Whether the transmitted branch splits into wavelength bands here
-    /// ([`Tracer::splits`], for a material that transmits): decided once per hit for the
-    /// transmitted child and every light seen through the surface.
-    splits: bool,
 }
 
 /// The two offset origins of a hit, each computed the first time a ray needs it and then
@@ -696,7 +692,6 @@ impl<Sh: Shader> Tracer<Sh> {
             entering,
             p: hit.point,
             error: hit.error,
-            splits: m.transmits() && self.splits(m, entering, node),
         }
     }
 
@@ -738,7 +733,7 @@ impl<Sh: Shader> Tracer<Sh> {
             // transmittance scales them afterwards.
             // Through a dispersive interface, the transmitted highlight is the bands' sum, each
             // with its own indices (both traces take this path, so they agree bit for bit).
-            let spectral = nl < 0.0 && f.splits;
+            let spectral = nl < 0.0 && self.splits(m, f, node);
             let lt = if B::ON || spectral {
                 let mut lt = self.shader.light_terms(m, g, &s);
                 if spectral {
@@ -827,7 +822,7 @@ impl<Sh: Shader> Tracer<Sh> {
                 node.branch
             }
         };
-        let splits = f.splits;
+        let splits = transmits && self.splits(m, f, node);
         // At a split the reflected ray carries each band's reflectance (a band's share under
         // total internal reflection included) weighted by the band, so the split neither makes
         // nor loses energy where the bands and the RGB index disagree about TIR; the RGB
@@ -898,11 +893,11 @@ impl<Sh: Shader> Tracer<Sh> {
     /// Whether the transmitted branch splits into wavelength bands at this hit: an RGB ray at
     /// an interface whose far side is dispersive, with bands on.
     #[inline]
-    fn splits(&self, m: &Material, entering: bool, node: &Node) -> bool {
+    fn splits(&self, m: &Material, f: &Frame, node: &Node) -> bool {
         node.wavelength.is_none()
             && self.bands.is_some()
             && (m.dispersion.is_dispersive()
-                || (!entering && node.media.below_top_level().dispersion.is_some()))
+                || (!f.entering && node.media.below_top_level().dispersion.is_some()))
     }
 
     /// The shading geometry of one band at a split: `f`'s, with the indices at `wavelength`.
