@@ -211,17 +211,17 @@ fn run<Sh: Shader>(a: &Args, tracer: Tracer<Sh>) -> Result<(), String> {
                     failed: 0,
                 };
                 for x in 0..w {
-                    let p = shapes::render_pixel_color(
+                    let (color, failed) = shapes::render_pixel_color_into(
                         &tracer,
                         &scene,
                         &camera,
                         (x, y),
                         (w, h),
                         a.samples,
+                        &mut row.counters,
                     );
-                    row.colors.push(p.color);
-                    row.counters.add(&p.counters);
-                    row.failed += u64::from(p.failed);
+                    row.colors.push(color);
+                    row.failed += u64::from(failed);
                 }
                 row
             })

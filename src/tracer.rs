@@ -193,6 +193,8 @@ impl<'a> Media<'a> {
 trait Breakdown: Default {
     /// Whether the node's six local terms are built at all.
     const ON: bool;
+    /// Whether the primary ray's first hit is kept ([`Trace::first`]).
+    const FIRST: bool = true;
     /// Adds radiance `c` brought back by a ray of `kind` that did not hit (escaped or cut).
     #[inline]
     fn leaf(&mut self, kind: RayKind, branch: Branch, c: Rgb) {
@@ -211,6 +213,15 @@ struct ColorOnly;
 
 impl Breakdown for ColorOnly {
     const ON: bool = false;
+}
+
+/// The color alone, and no first hit ([`Tracer::trace_color_into`]).
+#[derive(Default)]
+struct Bare;
+
+impl Breakdown for Bare {
+    const ON: bool = false;
+    const FIRST: bool = false;
 }
 
 /// The six terms over the tree and at the first hit, and the background seen directly.
@@ -251,17 +262,31 @@ impl Breakdown for Breakdowns {
     }
 }
 
-/// What a trace adds up, and the first problem it met.
-#[derive(Default)]
-struct Acc<B> {
+/// What a trace adds up, and the first problem it met. The counters are the caller's, added to
+/// in place (one primary ray's trace adds to a pixel's or a row's sum without a copy);
+/// `base` is what they counted before this trace, for the per-tree ray budget.
+struct Acc<'c, B> {
     color: Rgb,
     breakdown: B,
-    counters: Counters,
+    counters: &'c mut Counters,
+    base: u64,
     first: Option<FirstHit>,
     error: Option<TraceError>,
 }
 
-impl<B: Breakdown> Acc<B> {
+impl<'c, B: Breakdown> Acc<'c, B> {
+    #[inline]
+    fn new(counters: &'c mut Counters) -> Self {
+        Self {
+            color: Rgb::BLACK,
+            breakdown: B::default(),
+            base: counters.rays(),
+            counters,
+            first: None,
+            error: None,
+        }
+    }
+
     /// Keeps the first problem a scene's answer had.
     #[cold]
     #[inline(never)]
@@ -443,15 +468,17 @@ impl<Sh: Shader> Tracer<Sh> {
         direction: Vec3,
         recorder: &mut R,
     ) -> Result<Trace, TraceError> {
-        let mut acc = Acc::<Breakdowns>::default();
+        let mut counters = Counters::default();
+        let mut acc = Acc::<Breakdowns>::new(&mut counters);
         self.run(scene, origin, direction, &mut acc, recorder)?;
+        let (color, first, b) = (acc.color, acc.first, acc.breakdown);
         Ok(Trace {
-            color: acc.color,
-            terms: acc.breakdown.terms,
-            first_hit: acc.breakdown.first_hit,
-            background: acc.breakdown.background,
-            first: acc.first,
-            counters: acc.counters,
+            color,
+            terms: b.terms,
+            first_hit: b.first_hit,
+            background: b.background,
+            first,
+            counters,
         })
     }
 
@@ -469,7 +496,8 @@ impl<Sh: Shader> Tracer<Sh> {
         origin: Vec3,
         direction: Vec3,
     ) -> Result<ColorTrace, TraceError> {
-        let mut acc = Acc::<ColorOnly>::default();
+        let mut counters = Counters::default();
+        let mut acc = Acc::<ColorOnly>::new(&mut counters);
         self.run(
             scene,
             origin,
@@ -477,11 +505,60 @@ impl<Sh: Shader> Tracer<Sh> {
             &mut acc,
             &mut crate::record::NoRecord,
         )?;
+        let (color, first) = (acc.color, acc.first);
         Ok(ColorTrace {
-            color: acc.color,
-            first: acc.first,
-            counters: acc.counters,
+            color,
+            first,
+            counters,
         })
+    }
+
+    /// Traces the tree of the primary ray from `origin` in `direction` (normalized here) for
+    /// its color alone, as [`Tracer::trace_color`] (the same tree and color, bit for bit), adding
+    /// its counters into `counters` instead of returning them, and keeping no first hit: the
+    /// leanest path, for a host that sums counters over a pixel, a row or a frame (the render
+    /// example and `hall_trace_colors` call it).
+    ///
+    /// The ray budget ([`Settings::ray_budget`]) still counts this trace's rays alone.
+    /// `counters` receive the rays this trace cast even when it fails with
+    /// [`TraceError::InvalidHit`] (they were cast); nothing is added for
+    /// [`TraceError::InvalidRay`] or [`TraceError::InvalidScene`], which trace nothing.
+    ///
+    /// ```
+    /// use hall::shapes::default_scene;
+    /// use hall::{Counters, Settings, Tracer};
+    ///
+    /// let (scene, camera) = default_scene(1.0);
+    /// let tracer = Tracer::new(Settings::default())?;
+    /// let mut sum = Counters::default();
+    /// let (origin, dir) = camera.ray(320.0, 240.0, 640, 480);
+    /// let c = tracer.trace_color_into(&scene, origin, dir, &mut sum)?;
+    /// let t = tracer.trace_color(&scene, origin, dir)?;
+    /// assert_eq!((c, sum), (t.color, t.counters));
+    /// tracer.trace_color_into(&scene, origin, dir, &mut sum)?;
+    /// assert_eq!(sum.primary, 2);
+    /// # Ok::<(), hall::TraceError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Tracer::trace`].
+    #[inline]
+    pub fn trace_color_into<S: Scene + ?Sized>(
+        &self,
+        scene: &S,
+        origin: Vec3,
+        direction: Vec3,
+        counters: &mut Counters,
+    ) -> Result<Rgb, TraceError> {
+        let mut acc = Acc::<Bare>::new(counters);
+        self.run(
+            scene,
+            origin,
+            direction,
+            &mut acc,
+            &mut crate::record::NoRecord,
+        )?;
+        Ok(acc.color)
     }
 
     #[inline]
@@ -565,7 +642,7 @@ impl<Sh: Shader> Tracer<Sh> {
         acc: &mut Acc<B>,
         rec: &mut R,
     ) {
-        let c = &mut acc.counters;
+        let c = &mut *acc.counters;
         match node.kind {
             RayKind::Primary => c.primary += 1,
             RayKind::Reflection => c.reflection += 1,
@@ -616,7 +693,7 @@ impl<Sh: Shader> Tracer<Sh> {
         };
         acc.counters.nodes += 1;
         let hit = &hit;
-        if node.kind == RayKind::Primary {
+        if B::FIRST && node.kind == RayKind::Primary {
             acc.first = Some(FirstHit {
                 t: hit.t,
                 point: hit.point,
@@ -1016,7 +1093,7 @@ impl<Sh: Shader> Tracer<Sh> {
             acc.counters.cut_by_epsilon += 1;
             Outcome::CutByEpsilon
         } else if self.settings.ray_budget != 0
-            && acc.counters.rays() >= u64::from(self.settings.ray_budget)
+            && acc.counters.rays() - acc.base >= u64::from(self.settings.ray_budget)
         {
             acc.counters.cut_by_budget += 1;
             Outcome::CutByBudget

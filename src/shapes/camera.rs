@@ -1,5 +1,5 @@
 //! A pinhole camera and pixel sampling: a stratified grid of samples per pixel, traced and
-//! averaged ([`render_pixel`], [`render_pixel_color`]).
+//! averaged ([`render_pixel`], [`render_pixel_color`], [`render_pixel_color_into`]).
 
 use crate::color::Rgb;
 use crate::scene::Scene;
@@ -166,14 +166,37 @@ pub fn render_pixel_color<S: Scene + ?Sized, Sh: Shader>(
     samples: u32,
 ) -> PixelColor {
     let mut out = PixelColor::default();
+    (out.color, out.failed) = render_pixel_color_into(
+        tracer,
+        scene,
+        camera,
+        pixel,
+        size,
+        samples,
+        &mut out.counters,
+    );
+    out
+}
+
+/// As [`render_pixel_color`], adding the samples' counters into `counters` (a row's or a
+/// frame's sum) instead of returning them: returns the mean color and the number of samples
+/// whose trace failed (they count as black; their rays are counted). The color is the same, bit
+/// for bit. Each sample is traced with [`Tracer::trace_color_into`].
+pub fn render_pixel_color_into<S: Scene + ?Sized, Sh: Shader>(
+    tracer: &Tracer<Sh>,
+    scene: &S,
+    camera: &Camera,
+    pixel: (u32, u32),
+    size: (u32, u32),
+    samples: u32,
+    counters: &mut Counters,
+) -> (Rgb, u32) {
+    let (mut color, mut failed) = (Rgb::BLACK, 0);
     for_each_sample(camera, pixel, size, samples, |o, d, inv| {
-        match tracer.trace_color(scene, o, d) {
-            Ok(t) => {
-                out.color += t.color * inv;
-                out.counters.add(&t.counters);
-            }
-            Err(_) => out.failed += 1,
+        match tracer.trace_color_into(scene, o, d, counters) {
+            Ok(c) => color += c * inv,
+            Err(_) => failed += 1,
         }
     });
-    out
+    (color, failed)
 }

@@ -10,7 +10,10 @@ pub mod camera;
 pub mod scenes;
 pub mod solid;
 
-pub use camera::{Camera, PixelColor, PixelResult, grid_side, render_pixel, render_pixel_color};
+pub use camera::{
+    Camera, PixelColor, PixelResult, grid_side, render_pixel, render_pixel_color,
+    render_pixel_color_into,
+};
 pub use scenes::{default_scene, diamond_scene, diffuse_scene, glass_scene, prism_scene};
 pub use solid::{Brilliant, Face, Solid};
 
