@@ -108,8 +108,35 @@ impl Light {
     ///
     /// Returns `None` when the light cannot light `p`: a point light at `p` itself (no
     /// direction), a zero or non-finite direction, or non-finite input.
+    #[inline]
     #[must_use]
     pub fn sample(&self, p: Vec3) -> Option<LightSample> {
+        if let Light::Point {
+            position,
+            intensity,
+            falloff: Falloff::None,
+        } = *self
+        {
+            let d = position - p;
+            let l2 = d.length_squared();
+            if l2 > f32::MIN_POSITIVE && l2 <= f32::MAX {
+                // The common case, inline, in two comparisons: |d|² neither underflowed nor
+                // overflowed (nor NaN), so r > 0 is finite and d / r is unit.
+                let r = l2.sqrt();
+                return Some(LightSample {
+                    l: d / r,
+                    distance: r,
+                    intensity,
+                });
+            }
+        }
+        self.sample_general(p)
+    }
+
+    /// [`Light::sample`] for every case: out of line, so the common one stays small where
+    /// the tracer inlines it.
+    #[inline(never)]
+    fn sample_general(&self, p: Vec3) -> Option<LightSample> {
         match *self {
             Light::Point {
                 position,
