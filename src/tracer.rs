@@ -711,11 +711,13 @@ impl<Sh: Shader> Tracer<Sh> {
 
         // The material at this point: the table's, or (with a per-hit diffuse color) a copy on
         // the stack with its Fdr replaced.
-        let overridden;
+        let mut overridden;
         let m = match hit.diffuse {
             None => material,
             Some(fdr) => {
-                overridden = Material { fdr, ..*material };
+                // One block copy and a store (a struct update copies field by field).
+                overridden = *material;
+                overridden.fdr = fdr;
                 &overridden
             }
         };
