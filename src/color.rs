@@ -179,6 +179,50 @@ fn sat(x: f32) -> f32 {
     x.clamp(-f32::MAX, f32::MAX)
 }
 
+/// +∞ to `f32::MAX`, everything else (NaN and −∞ included) unchanged: [`sat`] for a result
+/// that cannot be negative, in one comparison (one `minps` for the channels).
+#[inline(always)]
+fn sat_up(x: f32) -> f32 {
+    if x > f32::MAX { f32::MAX } else { x }
+}
+
+/// Arithmetic for colors with no negative channel (radiances, weights, reflectances: every
+/// color the tracer and the shading functions carry). For such operands each is the same, bit
+/// for bit, as the operator (`*`, `+`), which also saturates at −`f32::MAX`, a bound a
+/// non-negative result never reaches, so these skip that half of the clamp. With a negative
+/// operand (an invalid input) they differ from the operator only in leaving an overflow to −∞
+/// unsaturated.
+impl Rgb {
+    /// `self * o`, for non-negative operands.
+    #[inline]
+    #[must_use]
+    pub(crate) fn mul_nn(self, o: Self) -> Self {
+        Self::new(
+            sat_up(self.r * o.r),
+            sat_up(self.g * o.g),
+            sat_up(self.b * o.b),
+        )
+    }
+
+    /// `self * s`, for non-negative operands.
+    #[inline]
+    #[must_use]
+    pub(crate) fn scale_nn(self, s: f32) -> Self {
+        Self::new(sat_up(self.r * s), sat_up(self.g * s), sat_up(self.b * s))
+    }
+
+    /// `self + o`, for non-negative operands.
+    #[inline]
+    #[must_use]
+    pub(crate) fn add_nn(self, o: Self) -> Self {
+        Self::new(
+            sat_up(self.r + o.r),
+            sat_up(self.g + o.g),
+            sat_up(self.b + o.b),
+        )
+    }
+}
+
 impl Add for Rgb {
     type Output = Self;
     #[inline]
@@ -278,6 +322,49 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The non-negative operations are the operators, bit for bit, for every pair of
+    /// non-negative channels (zero, subnormal, huge, +∞, NaN among them, and a sweep of bit
+    /// patterns over the whole non-negative range); with a negative operand they differ only
+    /// by leaving an overflow to −∞ unsaturated.
+    #[test]
+    fn non_negative_ops_are_the_operators_bit_for_bit() {
+        let mut xs = vec![
+            0.0f32,
+            -0.0,
+            f32::from_bits(1),
+            f32::MIN_POSITIVE,
+            0.5,
+            1.0,
+            3.0e19,
+            1.0e38,
+            f32::MAX,
+            f32::INFINITY,
+            f32::NAN,
+        ];
+        // Every 2^21st bit pattern of the non-negative floats (NaNs included at the top).
+        xs.extend((0..0x7fff_ffffu32).step_by(1 << 21).map(f32::from_bits));
+        let same = |a: Rgb, b: Rgb| {
+            a.to_array()
+                .iter()
+                .zip(b.to_array())
+                .all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
+        };
+        for &x in &xs {
+            for &y in &xs {
+                let (a, b) = (Rgb::new(x, y, 1.0), Rgb::new(y, 0.25, x));
+                assert!(same(a.mul_nn(b), a * b), "{x:e} * {y:e}");
+                assert!(same(a.add_nn(b), a + b), "{x:e} + {y:e}");
+                assert!(same(a.scale_nn(y), a * y), "{x:e} * {y:e}");
+            }
+        }
+        // A negative operand: the same unless the operator saturated −∞.
+        let n = Rgb::splat(-f32::MAX);
+        assert_eq!(n.mul_nn(Rgb::splat(0.5)), n * 0.5);
+        assert_eq!((n * 2.0).r, -f32::MAX);
+        assert_eq!(n.scale_nn(2.0).r, f32::NEG_INFINITY);
+        assert_eq!(n.add_nn(n).r, f32::NEG_INFINITY);
     }
 
     #[test]

@@ -361,13 +361,16 @@ pub fn light_terms_with(
     let n_dot_l = g.n.dot(light.l);
     if n_dot_l > 0.0 {
         if m.diffuse() {
-            out.diffuse = light.intensity * m.fdr * (m.kdr * n_dot_l.min(1.0));
+            out.diffuse = light
+                .intensity
+                .mul_nn(m.fdr)
+                .scale_nn(m.kdr * n_dot_l.min(1.0));
         }
         if m.reflects() {
             let (lobe, cos_f) = reflection_lobe(m, g, light.l, power);
             if lobe > 0.0 {
                 let f = m.fsr.reflectance(cos_f, g.eta_v, g.eta_t);
-                out.specular_reflection = light.intensity * f * (m.ksr * lobe);
+                out.specular_reflection = light.intensity.mul_nn(f).scale_nn(m.ksr * lobe);
             }
         }
     } else if n_dot_l < 0.0
@@ -377,7 +380,7 @@ pub fn light_terms_with(
     {
         // The light travels from its side (eta_t) toward the viewer's (eta_v).
         let f = m.fst.transmittance(cos_f, g.eta_t, g.eta_v);
-        out.specular_transmission = light.intensity * f * (m.kst * lobe);
+        out.specular_transmission = light.intensity.mul_nn(f).scale_nn(m.kst * lobe);
     }
     out
 }
@@ -397,7 +400,7 @@ pub fn light_color_with(
     // Every term is ≥ +0, so adding a zero term changes nothing, bit for bit: on the viewer's
     // side the transmission term is zero, on the far side the other two are.
     if g.n.dot(light.l) > 0.0 {
-        t.specular_reflection + t.diffuse
+        t.specular_reflection.add_nn(t.diffuse)
     } else {
         t.specular_transmission
     }
@@ -551,7 +554,7 @@ pub fn ray_weights(m: &Material, g: &ShadingGeometry) -> RayWeights {
         (m.reflects() || (transmits && shared)).then(|| m.fsr.reflectance(cos_v, g.eta_v, g.eta_t));
     let mut out = RayWeights {
         reflection: match fr {
-            Some(f) if m.reflects() => f * m.ksr,
+            Some(f) if m.reflects() => f.scale_nn(m.ksr),
             _ => Rgb::BLACK,
         },
         ..RayWeights::default()
@@ -562,9 +565,9 @@ pub fn ray_weights(m: &Material, g: &ShadingGeometry) -> RayWeights {
             _ => m.fst.transmittance(cos_v, g.eta_v, g.eta_t),
         };
         if t.is_none() {
-            out.reflection += ft * m.kst;
+            out.reflection = out.reflection.add_nn(ft.scale_nn(m.kst));
         } else {
-            out.transmission = ft * m.kst;
+            out.transmission = ft.scale_nn(m.kst);
             if !out.transmission.is_black() {
                 out.refracted = t;
             }
@@ -626,7 +629,7 @@ pub fn ambient(m: &Material, ia: Rgb) -> Rgb {
     if !m.diffuse() {
         return Rgb::BLACK;
     }
-    ia * m.fdr * m.kdr
+    ia.mul_nn(m.fdr).scale_nn(m.kdr)
 }
 
 /// Returns a point's local terms: the three light terms summed over `lights` and the ambient

@@ -303,7 +303,7 @@ impl<'c, B: Breakdown> Acc<'c, B> {
     /// Adds radiance `c` brought back by a ray of `kind` that did not hit (escaped or cut).
     #[inline]
     fn add_leaf(&mut self, kind: RayKind, branch: Branch, c: Rgb) {
-        self.color += c;
+        self.color = self.color.add_nn(c);
         self.breakdown.leaf(kind, branch, c);
     }
 }
@@ -682,7 +682,7 @@ impl<Sh: Shader> Tracer<Sh> {
             let l = self
                 .background(ctx, ray.direction, node, acc)
                 .filtered(node.segment_attenuation(f32::INFINITY));
-            acc.add_leaf(node.kind, node.branch, node.weight * l);
+            acc.add_leaf(node.kind, node.branch, node.weight.mul_nn(l));
             if R::ENABLED {
                 rec.update(id, |n| {
                     n.outcome = Outcome::Miss;
@@ -725,8 +725,8 @@ impl<Sh: Shader> Tracer<Sh> {
         let mut origins = Origins::new(self.settings.offset);
         let mut local = Terms::default();
         let lc = self.direct_light(ctx, m, &f, node, &mut origins, &mut local, acc);
-        let lcw = lc * w;
-        acc.color += lcw;
+        let lcw = lc.mul_nn(w);
+        acc.color = acc.color.add_nn(lcw);
         if B::ON {
             acc.breakdown.local(node.branch, &local.scaled(w), lcw);
         }
@@ -860,7 +860,7 @@ impl<Sh: Shader> Tracer<Sh> {
             if vis.is_black() {
                 continue;
             }
-            color += sum.filtered(vis);
+            color = color.add_nn(sum.filtered(vis));
             if B::ON {
                 terms.specular_reflection_lights += lt.specular_reflection.filtered(vis);
                 terms.specular_transmission_lights += lt.specular_transmission.filtered(vis);
@@ -925,7 +925,7 @@ impl<Sh: Shader> Tracer<Sh> {
                 ray: Ray::child(origins.get(f, true), r, RayKind::Reflection, depth),
                 kind: RayKind::Reflection,
                 depth,
-                weight: w * wr,
+                weight: w.mul_nn(wr),
                 extra: if f.entering && !m.tr.is_none() {
                     Some(m.tr)
                 } else {
@@ -958,7 +958,7 @@ impl<Sh: Shader> Tracer<Sh> {
                 ray: Ray::child(origins.get(f, false), t, RayKind::Transmission, depth),
                 kind: RayKind::Transmission,
                 depth,
-                weight: w * wt,
+                weight: w.mul_nn(wt),
                 extra: None,
                 media,
                 branch: child_branch(Branch::Transmitted),
@@ -1065,7 +1065,7 @@ impl<Sh: Shader> Tracer<Sh> {
                 ray: Ray::child(origins.get(f, false), t, RayKind::Transmission, depth),
                 kind: RayKind::Transmission,
                 depth,
-                weight: w * wt,
+                weight: w.mul_nn(wt),
                 extra: None,
                 media,
                 branch: at.1,
@@ -1105,7 +1105,7 @@ impl<Sh: Shader> Tracer<Sh> {
         };
         acc.counters.cut_weight += f64::from(wmax);
         let b = self.bottom(ctx, child, acc);
-        acc.add_leaf(child.kind, child.branch, child.weight * b);
+        acc.add_leaf(child.kind, child.branch, child.weight.mul_nn(b));
         if R::ENABLED {
             let mut t = TreeNode::new(
                 child.kind,
