@@ -129,7 +129,9 @@ pub(crate) fn cos_transmitted(cos_i: f32, eta: f32) -> Option<f32> {
 /// Returns `true` when `eta` is a usable refractive index: positive and finite.
 #[inline]
 pub(crate) fn valid_index(eta: f32) -> bool {
-    eta > 0.0 && eta.is_finite()
+    // Two comparisons: `eta > 0.0 && eta.is_finite()` compiled to a classification of the
+    // float's bits, about a dozen instructions per index on the Fresnel and refraction path.
+    eta > 0.0 && eta <= f32::MAX
 }
 
 /// Returns the Snell transmission direction T for a viewer direction `v` in a medium of index
