@@ -179,7 +179,8 @@ pub fn refract(v: Vec3, n: Vec3, eta_i: f32, eta_t: f32) -> Option<Vec3> {
     // Unit length up to rounding, which η still amplifies; renormalize only when that shows, so
     // ordinary indices keep the exact formula.
     let l2 = t.length_squared();
-    if !l2.is_finite() || l2 == 0.0 {
+    // Not finite, or zero (two comparisons; a sum of squares is not negative).
+    if !(l2 > 0.0 && l2 <= f32::MAX) {
         return None;
     }
     if (l2 - 1.0).abs() > 1e-4 {

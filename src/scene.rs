@@ -397,8 +397,10 @@ pub(crate) fn check_hit_in_place<'m>(
         .min(MAX_COORDINATE);
     let unit = |n: Vec3| (n.length_squared() - 1.0).abs() <= 4.0 * f32::EPSILON;
     let material = materials.get(hit.material);
+    // `t <= MAX`, not `t < ∞`: with `t > 0` that pair compiled to a classification of the
+    // float's bits.
     let ok = (t > 0.0)
-        & (t < f32::INFINITY)
+        & (t <= f32::MAX)
         & (t <= ray.t_max)
         & in_range(hit.point)
         & (hit.error >= 0.0)
