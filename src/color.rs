@@ -69,6 +69,16 @@ impl Rgb {
         self.r == 0.0 && self.g == 0.0 && self.b == 0.0
     }
 
+    /// [`Rgb::is_black`] of a color in memory (a material's), on the channels' bits: ±0 are
+    /// the only floats whose bits are zero but for the sign, so this is the same predicate, in
+    /// a few integer operations on the loaded words instead of three NaN-aware float
+    /// comparisons. For a color already in registers the float form is cheaper.
+    #[inline]
+    #[must_use]
+    pub(crate) fn is_black_in_memory(&self) -> bool {
+        (self.r.to_bits() | self.g.to_bits() | self.b.to_bits()) & 0x7fff_ffff == 0
+    }
+
     /// Returns `true` when every channel is finite (neither NaN nor infinite).
     #[inline]
     #[must_use]
@@ -365,6 +375,31 @@ mod tests {
         assert_eq!((n * 2.0).r, -f32::MAX);
         assert_eq!(n.scale_nn(2.0).r, f32::NEG_INFINITY);
         assert_eq!(n.add_nn(n).r, f32::NEG_INFINITY);
+    }
+
+    #[test]
+    fn black_in_memory_is_black() {
+        let xs = [
+            0.0f32,
+            -0.0,
+            f32::from_bits(1),
+            -f32::from_bits(1),
+            f32::from_bits(0x8000_0000 | 0x7f80_0001),
+            f32::NAN,
+            -f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            1.0,
+            -1.0,
+        ];
+        for &r in &xs {
+            for &g in &xs {
+                for &b in &xs {
+                    let c = Rgb::new(r, g, b);
+                    assert_eq!(c.is_black_in_memory(), c.is_black(), "{c:?}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -290,7 +290,7 @@ impl Fresnel {
     #[inline]
     #[must_use]
     pub fn is_zero(&self) -> bool {
-        matches!(self, Fresnel::Constant(c) if c.is_black())
+        matches!(self, Fresnel::Constant(c) if c.is_black_in_memory())
     }
 }
 

@@ -344,7 +344,7 @@ impl Material {
     #[inline]
     #[must_use]
     pub fn diffuse(&self) -> bool {
-        self.kdr > 0.0 && !self.fdr.is_black()
+        self.kdr > 0.0 && !self.fdr.is_black_in_memory()
     }
 
     /// Checks that the material has physical meaning.
