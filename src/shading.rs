@@ -549,7 +549,7 @@ pub fn ray_weights(m: &Material, g: &ShadingGeometry) -> RayWeights {
     } else {
         None
     };
-    let shared = m.fst == m.fsr && m.fsr.depends_on_angle();
+    let shared = m.fsr.depends_on_angle() && m.fst == m.fsr;
     let fr =
         (m.reflects() || (transmits && shared)).then(|| m.fsr.reflectance(cos_v, g.eta_v, g.eta_t));
     let mut out = RayWeights {
