@@ -90,7 +90,7 @@ enum Branch {
 /// one leaving a medium uses its parent's tail. Nothing is copied or allocated but the new head,
 /// and no medium is ever dropped: each entry is one level of the tree, so the depth cap bounds
 /// the list.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 struct Media<'a> {
     top: Level<'a>,
     below: Option<&'a Media<'a>>,
@@ -384,8 +384,9 @@ impl Origins {
 pub struct Tracer<Sh: Shader = HallShader> {
     settings: Settings,
     shader: Sh,
-    /// The outside medium, its attenuation classified once.
-    outside: Level<'static>,
+    /// The outside medium, its attenuation classified once: the media list every primary ray
+    /// starts from.
+    outside: Media<'static>,
     /// The wavelength bands of a split (`None`: `settings.bands` is 0).
     bands: Option<Bands>,
 }
@@ -419,7 +420,7 @@ impl<Sh: Shader> Tracer<Sh> {
         settings.validate()?;
         settings.max_depth = settings.max_depth.min(MAX_DEPTH_CAP);
         Ok(Self {
-            outside: Level::new(settings.outside, None),
+            outside: Media::new(Level::new(settings.outside, None)),
             bands: Bands::new(settings.bands),
             settings,
             shader,
@@ -588,7 +589,7 @@ impl<Sh: Shader> Tracer<Sh> {
             depth: 0,
             weight: Rgb::WHITE,
             extra: None,
-            media: &Media::new(self.outside),
+            media: &self.outside,
             branch: Branch::Root,
             parent: None,
             wavelength: None,
@@ -668,17 +669,20 @@ impl<Sh: Shader> Tracer<Sh> {
             0
         };
 
-        let checked = match ctx.scene.intersect(ray) {
+        // The hit stays where the scene returned it (checked in place, not moved into a
+        // tuple).
+        let mut answer = ctx.scene.intersect(ray);
+        let material = match &mut answer {
             None => None,
-            Some(mut h) => match check_hit_in_place(&mut h, ray, ctx.scene.materials()) {
-                Ok(m) => Some((h, m)),
+            Some(h) => match check_hit_in_place(h, ray, ctx.scene.materials()) {
+                Ok(m) => Some(m),
                 Err(p) => {
                     acc.fail(p, node.kind, node.depth);
                     None
                 }
             },
         };
-        let Some((hit, material)) = checked else {
+        let (Some(hit), Some(material)) = (&answer, material) else {
             let l = self
                 .background(ctx, ray.direction, node, acc)
                 .filtered(node.segment_attenuation(f32::INFINITY));
@@ -692,7 +696,6 @@ impl<Sh: Shader> Tracer<Sh> {
             return;
         };
         acc.counters.nodes += 1;
-        let hit = &hit;
         if B::FIRST && node.kind == RayKind::Primary {
             acc.first = Some(FirstHit {
                 t: hit.t,
