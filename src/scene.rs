@@ -495,6 +495,11 @@ fn check_hit_in_order<'m>(
 /// [`Problem::Transmittance`].
 #[inline]
 pub fn check_transmittance(t: Rgb) -> Result<Rgb, Problem> {
+    // The common answer, a transmittance in [0, 1] (white for an unblocked ray), as it is.
+    let unit = |c: f32| (0.0..=1.0).contains(&c);
+    if unit(t.r) & unit(t.g) & unit(t.b) {
+        return Ok(t);
+    }
     if t.is_finite_non_negative() {
         Ok(t.map(|c| if c > 1.0 { 1.0 } else { c }))
     } else {
