@@ -152,6 +152,8 @@ impl Hit {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Materials {
     list: Box<[Material]>,
+    /// Whether any entry is dispersive: a tracer skips every split test when none is.
+    dispersive: bool,
 }
 
 impl Materials {
@@ -176,6 +178,7 @@ impl Materials {
             })?;
         }
         Ok(Self {
+            dispersive: list.iter().any(|m| m.dispersion.is_dispersive()),
             list: list.into_boxed_slice(),
         })
     }
@@ -185,6 +188,13 @@ impl Materials {
     #[must_use]
     pub fn get(&self, id: u32) -> Option<&Material> {
         self.list.get(id as usize)
+    }
+
+    /// Returns `true` when some material of the table is dispersive.
+    #[inline]
+    #[must_use]
+    pub(crate) fn any_dispersive(&self) -> bool {
+        self.dispersive
     }
 
     /// Returns the number of materials.

@@ -313,6 +313,9 @@ struct Ctx<'s, S: ?Sized> {
     scene: &'s S,
     /// The scene's ambient light, checked once per primary ray.
     ambient: Rgb,
+    /// Whether a transmitted branch can split into bands at all: bands are on and some
+    /// material of the scene is dispersive (decided once per primary ray).
+    dispersive: bool,
 }
 
 /// The shading frame at a hit: normals facing the viewer and the two indices.
@@ -582,7 +585,11 @@ impl<Sh: Shader> Tracer<Sh> {
         if !ambient.is_finite_non_negative() {
             return Err(TraceError::InvalidScene(Problem::Ambient));
         }
-        let ctx = Ctx { scene, ambient };
+        let ctx = Ctx {
+            scene,
+            ambient,
+            dispersive: self.bands.is_some() && scene.materials().any_dispersive(),
+        };
         let node = Node {
             ray: Ray::new(origin, direction),
             kind: RayKind::Primary,
@@ -815,7 +822,7 @@ impl<Sh: Shader> Tracer<Sh> {
             // transmittance scales them afterwards.
             // Through a dispersive interface, the transmitted highlight is the bands' sum, each
             // with its own indices (both traces take this path, so they agree bit for bit).
-            let spectral = nl < 0.0 && self.splits(m, f, node);
+            let spectral = nl < 0.0 && ctx.dispersive && self.splits(m, f, node);
             let lt = if B::ON || spectral {
                 let mut lt = self.shader.light_terms(m, g, &s);
                 if spectral {
@@ -904,7 +911,7 @@ impl<Sh: Shader> Tracer<Sh> {
                 node.branch
             }
         };
-        let splits = transmits && self.splits(m, f, node);
+        let splits = transmits && ctx.dispersive && self.splits(m, f, node);
         // At a split the reflected ray carries each band's reflectance (a band's share under
         // total internal reflection included) weighted by the band, so the split neither makes
         // nor loses energy where the bands and the RGB index disagree about TIR; the RGB
