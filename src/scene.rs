@@ -17,6 +17,7 @@
 //! point and error bound, normals that can be normalized (and then are), a material index in the
 //! table and a finite, non-negative override.
 
+use crate::attenuation::Attenuation;
 use crate::color::Rgb;
 use crate::error::{PrepareError, Problem};
 use crate::light::Light;
@@ -154,6 +155,10 @@ pub struct Materials {
     list: Box<[Material]>,
     /// Whether any entry is dispersive: a tracer skips every split test when none is.
     dispersive: bool,
+    /// Per entry, ln Tt per channel for Hall's exponential attenuation inside it (Tt clamped
+    /// to \[0, 1\]), `None` for any other attenuation: computed once here rather than at every
+    /// ray that enters the material.
+    log_tt: Box<[Option<Rgb>]>,
 }
 
 impl Materials {
@@ -179,6 +184,7 @@ impl Materials {
         }
         Ok(Self {
             dispersive: list.iter().any(|m| m.dispersion.is_dispersive()),
+            log_tt: list.iter().map(|m| log_attenuation(m.tt)).collect(),
             list: list.into_boxed_slice(),
         })
     }
@@ -188,6 +194,12 @@ impl Materials {
     #[must_use]
     pub fn get(&self, id: u32) -> Option<&Material> {
         self.list.get(id as usize)
+    }
+
+    /// Returns ln Tt of material `id` ([`log_attenuation`] of its Tt), `None` past the end.
+    #[inline]
+    pub(crate) fn log_tt(&self, id: u32) -> Option<Option<Rgb>> {
+        self.log_tt.get(id as usize).copied()
     }
 
     /// Returns `true` when some material of the table is dispersive.
@@ -216,6 +228,16 @@ impl Materials {
     #[must_use]
     pub fn as_slice(&self) -> &[Material] {
         &self.list
+    }
+}
+
+/// ln T per channel (T clamped to \[0, 1\]) of Hall's exponential attenuation T^D, so that a
+/// segment costs e^(D ln T) per channel; `None` for the identity or another attenuation.
+#[inline]
+pub(crate) fn log_attenuation(a: Attenuation) -> Option<Rgb> {
+    match a {
+        Attenuation::Exponential(t) if !a.is_none() => Some(t.map(|t| t.max(0.0).min(1.0).ln())),
+        _ => None,
     }
 }
 

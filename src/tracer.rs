@@ -64,7 +64,7 @@ use crate::material::Material;
 use crate::offset::Offset;
 use crate::optics::{reflect, refract};
 use crate::record::{Outcome, Recorder, TreeNode};
-use crate::scene::{Hit, Ray, Scene, check_hit_in_place, check_transmittance};
+use crate::scene::{Hit, Materials, Ray, Scene, check_hit_in_place, check_transmittance};
 use crate::settings::{
     Bottom, ColorTrace, Counters, FirstHit, MAX_DEPTH_CAP, Medium, Settings, Trace,
 };
@@ -113,14 +113,20 @@ struct Level<'a> {
 impl<'a> Level<'a> {
     #[inline]
     fn new(medium: Medium, dispersion: Option<&'a Dispersion>) -> Self {
-        let clear = medium.attenuation.is_none();
+        Self::with_log(
+            medium,
+            dispersion,
+            crate::scene::log_attenuation(medium.attenuation),
+        )
+    }
+
+    /// As [`Level::new`], with ln T already known (`log_attenuation` of the medium's).
+    #[inline]
+    fn with_log(medium: Medium, dispersion: Option<&'a Dispersion>, log_t: Option<Rgb>) -> Self {
         Self {
             dispersion,
-            clear,
-            log_t: match medium.attenuation {
-                Attenuation::Exponential(t) if !clear => Some(t.map(|t| t.max(0.0).min(1.0).ln())),
-                _ => None,
-            },
+            clear: medium.attenuation.is_none(),
+            log_t,
             medium,
         }
     }
@@ -327,6 +333,8 @@ struct Frame {
     entering: bool,
     p: Vec3,
     error: f32,
+    /// The hit's material index (for what the table prepared about it).
+    material: u32,
 }
 
 /// The two offset origins of a hit, each computed the first time a ray needs it and then
@@ -781,6 +789,7 @@ impl<Sh: Shader> Tracer<Sh> {
             entering,
             p: hit.point,
             error: hit.error,
+            material: hit.material,
         }
     }
 
@@ -959,7 +968,9 @@ impl<Sh: Shader> Tracer<Sh> {
         {
             let entered;
             let media = if f.entering {
-                entered = node.media.pushed(inside(m));
+                entered = node
+                    .media
+                    .pushed(inside(m, ctx.scene.materials(), f.material));
                 &entered
             } else {
                 node.media.popped()
@@ -1055,7 +1066,9 @@ impl<Sh: Shader> Tracer<Sh> {
         acc.counters.splits += 1;
         let entered;
         let media = if f.entering {
-            entered = node.media.pushed(inside(m));
+            entered = node
+                .media
+                .pushed(inside(m, ctx.scene.materials(), f.material));
             &entered
         } else {
             node.media.popped()
@@ -1162,15 +1175,19 @@ fn below_surface(t: Option<Vec3>, g: &ShadingGeometry, ng: Vec3) -> Option<Vec3>
     }
 }
 
-/// The medium inside `m`, as a ray entering it pushes it.
+/// The medium inside `m`, material `id` of `materials`, as a ray entering it pushes it (ln Tt
+/// from the table).
 #[inline]
-fn inside(m: &Material) -> Level<'_> {
-    Level::new(
+fn inside<'m>(m: &'m Material, materials: &Materials, id: u32) -> Level<'m> {
+    Level::with_log(
         Medium {
             ior: m.ior,
             attenuation: m.tt,
         },
         m.dispersion.is_dispersive().then_some(&m.dispersion),
+        materials
+            .log_tt(id)
+            .unwrap_or_else(|| crate::scene::log_attenuation(m.tt)),
     )
 }
 
