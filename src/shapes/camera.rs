@@ -143,6 +143,12 @@ fn for_each_sample(
     mut f: impl FnMut(Vec3, Vec3, f32),
 ) {
     let n = grid_side(samples);
+    if n == 1 {
+        // One sample: the pixel's centre, with weight 1 (what the grid gives, without it).
+        let (o, d) = camera.ray(px as f32 + 0.5, py as f32 + 0.5, width, height);
+        f(o, d, 1.0);
+        return;
+    }
     let inv = 1.0 / (n as f32 * n as f32);
     for j in 0..n {
         for i in 0..n {
