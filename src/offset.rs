@@ -112,67 +112,7 @@ pub fn offset_ray_origin(p: Vec3, n: Vec3) -> Vec3 {
 pub fn offset_by_error_bound(p: Vec3, n: Vec3, error: f32) -> Vec3 {
     let d = 2.0 * error * n.abs().element_sum();
     let q = p + d * n;
-    away3(q, n)
-}
-
-/// [`away`] on each component of `q`. Where SSE2 is available (every x86-64 target) the
-/// common case, every component that steps being finite and non-zero, is a few lane
-/// operations on the bits, with no branch per component; the rest, and other targets, go
-/// component by component. Bit for bit the same either way (tested).
-#[inline]
-fn away3(q: Vec3, n: Vec3) -> Vec3 {
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-    {
-        // SAFETY: the function needs SSE2 only, which this build's target has (the cfg).
-        if let Some(v) = unsafe { away3_sse2(q, n) } {
-            return v;
-        }
-    }
     Vec3::new(away(q.x, n.x), away(q.y, n.y), away(q.z, n.z))
-}
-
-/// [`away3`]'s common case on SSE2 lanes, or `None` when a stepping component is ±0 or not
-/// finite (the general path handles those).
-#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-#[target_feature(enable = "sse2")]
-#[inline]
-fn away3_sse2(q: Vec3, n: Vec3) -> Option<Vec3> {
-    use core::arch::x86_64::{
-        _mm_add_epi32, _mm_and_ps, _mm_andnot_ps, _mm_castps_si128, _mm_castsi128_ps,
-        _mm_cmpeq_epi32, _mm_cmpgt_ps, _mm_cmple_ps, _mm_movemask_ps, _mm_or_ps, _mm_set_ps,
-        _mm_set1_epi32, _mm_set1_ps, _mm_setzero_ps, _mm_xor_ps,
-    };
-    let qv = _mm_set_ps(0.0, q.z, q.y, q.x);
-    let nv = _mm_set_ps(0.0, n.z, n.y, n.x);
-    let zero = _mm_setzero_ps();
-    let all = _mm_castsi128_ps(_mm_set1_epi32(-1));
-    let magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fff_ffff));
-    // Lanes that step: |n| > 0 (not n = ±0, not NaN).
-    let steps = _mm_cmpgt_ps(_mm_and_ps(nv, magnitude), zero);
-    // A stepping lane takes the general path when q is ±0 or not finite.
-    let qa = _mm_and_ps(qv, magnitude);
-    let finite = _mm_cmple_ps(qa, _mm_set1_ps(f32::MAX));
-    let zero_q = _mm_castsi128_ps(_mm_cmpeq_epi32(
-        _mm_castps_si128(qa),
-        _mm_castps_si128(zero),
-    ));
-    let ordinary = _mm_andnot_ps(zero_q, finite);
-    if _mm_movemask_ps(_mm_andnot_ps(ordinary, steps)) != 0 {
-        return None;
-    }
-    // Away from zero (q and n of one sign) adds one to the magnitude's bits, toward zero
-    // subtracts one: +1 where (q > 0) == (n > 0), −1 elsewhere, 0 where there is no step.
-    let grows = _mm_xor_ps(
-        _mm_xor_ps(_mm_cmpgt_ps(qv, zero), _mm_cmpgt_ps(nv, zero)),
-        all,
-    );
-    let one = _mm_castsi128_ps(_mm_set1_epi32(1));
-    let delta = _mm_and_ps(
-        steps,
-        _mm_or_ps(_mm_and_ps(grows, one), _mm_andnot_ps(grows, all)),
-    );
-    let moved = _mm_add_epi32(_mm_castps_si128(qv), _mm_castps_si128(delta));
-    Some(Vec3::from(glam::Vec3A::from(_mm_castsi128_ps(moved))))
 }
 
 /// `q` moved one ulp toward the side of `n` (`next_up` for n > 0, `next_down` for n < 0,
@@ -249,47 +189,6 @@ mod tests {
             offset_ray_origin(p, n),
             "the two methods differ here"
         );
-    }
-
-    /// The lane form (SSE2 on x86-64) against the component form, over every mix of special
-    /// and ordinary components and normals, the general path's cases included.
-    #[test]
-    fn away3_is_away_per_component_bit_for_bit() {
-        let qs = [
-            0.0f32,
-            -0.0,
-            f32::from_bits(1),
-            -f32::from_bits(1),
-            f32::MIN_POSITIVE,
-            f32::MAX,
-            -f32::MAX,
-            f32::INFINITY,
-            f32::NEG_INFINITY,
-            f32::NAN,
-            1.0,
-            -3.5,
-            1e-30,
-            -7e12,
-        ];
-        let ns = [1.0f32, -1.0, 0.0, -0.0, 0.6, -0.8, f32::NAN, 1e-40];
-        let same = |a: f32, b: f32| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
-        for &qx in &qs {
-            for &qy in &qs {
-                for (i, &nx) in ns.iter().enumerate() {
-                    for &ny in &ns[i..] {
-                        for (qz, nz) in [(qx, ny), (1.5, 0.0), (-2.0, -0.3)] {
-                            let (q, n) = (Vec3::new(qx, qy, qz), Vec3::new(nx, ny, nz));
-                            let got = away3(q, n);
-                            let want = [away(qx, nx), away(qy, ny), away(qz, nz)];
-                            assert!(
-                                got.to_array().iter().zip(want).all(|(&g, w)| same(g, w)),
-                                "away3({q:?}, {n:?}) = {got:?}, want {want:?}"
-                            );
-                        }
-                    }
-                }
-            }
-        }
     }
 
     #[test]
