@@ -416,7 +416,9 @@ fn run<Sh: Shader>(
     Ok(if full {
         Traced::Full(t.trace(call, o, d)?)
     } else {
-        Traced::Color(t.trace_color(call, o, d)?.color)
+        // The leanest path: no first hit, counters into a scratch sum (this call reports none).
+        let mut counters = Counters::default();
+        Traced::Color(t.trace_color_into(call, o, d, &mut counters)?)
     })
 }
 
