@@ -621,3 +621,40 @@ pub fn occlusion_by_closest_hit<S: Scene + ?Sized>(
     }
     Ok(Rgb::BLACK)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The table's ln Tt is `log_attenuation` of each entry's Tt, which is ln T per channel
+    /// (clamped to [0, 1]) for Hall's exponential and `None` for the identity and the other
+    /// forms.
+    #[test]
+    fn the_table_keeps_ln_tt_per_entry() {
+        let t = Rgb::new(0.5, 1.0, 0.0);
+        let want = Some(Rgb::new(0.5f32.ln(), 0.0, f32::NEG_INFINITY));
+        assert_eq!(log_attenuation(Attenuation::Exponential(t)), want);
+        assert_eq!(
+            log_attenuation(Attenuation::Exponential(Rgb::new(2.0, 0.25, -1.0))),
+            Some(Rgb::new(0.0, 0.25f32.ln(), f32::NEG_INFINITY))
+        );
+        assert_eq!(log_attenuation(Attenuation::Exponential(Rgb::WHITE)), None);
+        assert_eq!(log_attenuation(Attenuation::None), None);
+        assert_eq!(log_attenuation(Attenuation::Glassner(t)), None);
+        let m = Materials::new(vec![
+            Material::dielectric(1.5, Attenuation::Exponential(t)),
+            Material::matte(Rgb::WHITE),
+        ])
+        .unwrap();
+        assert_eq!(m.log_tt(0), Some(want));
+        assert_eq!(m.log_tt(1), Some(None));
+        assert_eq!(m.log_tt(2), None);
+        assert!(!m.any_dispersive());
+        let d = Materials::new(vec![
+            Material::matte(Rgb::WHITE),
+            Material::glass().with_dispersion(crate::spectral::Dispersion::N_BK7),
+        ])
+        .unwrap();
+        assert!(d.any_dispersive());
+    }
+}

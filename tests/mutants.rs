@@ -867,3 +867,221 @@ fn a_zero_surface_term_is_black_whatever_else_comes_in() {
     // And with both non-zero the term is there.
     assert!(!specular_transmission_from_surfaces(&glass, &g, Rgb::WHITE, 1.0).is_black());
 }
+
+// Issue 10, second round: tests for what a mutation run of that change's diff left alive.
+
+/// `check_transmittance` returns a transmittance in [0, 1] as it is and clamps only the
+/// channels above 1 (kills `&` → `|`/`^` in its fast path's test of the three channels).
+#[test]
+fn check_transmittance_clamps_each_channel_alone() {
+    use hall::scene::check_transmittance;
+    let bits = |c: Rgb| c.to_array().map(f32::to_bits);
+    for c in [
+        Rgb::new(0.0, 0.5, 1.0),
+        Rgb::new(-0.0, 1.0, 0.25),
+        Rgb::WHITE,
+        Rgb::BLACK,
+    ] {
+        assert_eq!(bits(check_transmittance(c).unwrap()), bits(c), "{c:?}");
+    }
+    for i in 0..3 {
+        let mut a = [0.5f32; 3];
+        a[i] = 2.0;
+        let mut want = [0.5f32; 3];
+        want[i] = 1.0;
+        assert_eq!(
+            check_transmittance(Rgb::from(a)),
+            Ok(Rgb::from(want)),
+            "{a:?}"
+        );
+        for bad in [-0.5, f32::NAN, f32::INFINITY] {
+            let mut a = [0.5f32; 3];
+            a[i] = bad;
+            assert!(check_transmittance(Rgb::from(a)).is_err(), "{a:?}");
+        }
+    }
+}
+
+/// A refraction whose result has no length is `None`, not a NaN direction (kills `l2 > 0` →
+/// `l2 >= 0` in `refract`): zero vectors, which pass every other test, give t = 0.
+#[test]
+fn refract_with_no_length_is_none() {
+    assert_eq!(refract(Vec3::ZERO, Vec3::ZERO, 1.0, 1.5), None);
+    assert_eq!(refract(Vec3::ZERO, Vec3::ZERO, 1.5, 1.0), None);
+}
+
+/// One sample per pixel is the pixel's centre, traced with `trace_color`, bit for bit, and
+/// `render_pixel_color_into` returns that color and adds that trace's counters; n × n samples
+/// are the mean over the grid's centres in row order (kills the mutants of the one-sample path
+/// and of the color's accumulation).
+#[test]
+fn pixel_colors_are_the_traces_of_the_pixel_centres() {
+    let (scene, camera) = hall::shapes::default_scene(1.0);
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let (w, h) = (64u32, 48u32);
+    for (x, y) in [(0u32, 0u32), (31, 20), (63, 47), (10, 40)] {
+        let (o, d) = camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+        let t = tracer.trace_color(&scene, o, d).unwrap();
+        let p = hall::shapes::render_pixel_color(&tracer, &scene, &camera, (x, y), (w, h), 1);
+        assert_eq!(
+            p.color.to_array().map(f32::to_bits),
+            t.color.to_array().map(f32::to_bits)
+        );
+        assert_eq!(p.counters, t.counters);
+        let mut sum = hall::Counters::default();
+        let (c, failed) = hall::shapes::render_pixel_color_into(
+            &tracer,
+            &scene,
+            &camera,
+            (x, y),
+            (w, h),
+            1,
+            &mut sum,
+        );
+        assert_eq!((c, failed, sum), (t.color, 0, t.counters));
+        // Four samples: the 2 × 2 grid's centres, each weighted 1/4, summed in row order.
+        let mut want = Rgb::BLACK;
+        for j in 0..2 {
+            for i in 0..2 {
+                let (o, d) = camera.ray(
+                    x as f32 + (i as f32 + 0.5) / 2.0,
+                    y as f32 + (j as f32 + 0.5) / 2.0,
+                    w,
+                    h,
+                );
+                want += tracer.trace_color(&scene, o, d).unwrap().color * 0.25;
+            }
+        }
+        let p = hall::shapes::render_pixel_color(&tracer, &scene, &camera, (x, y), (w, h), 4);
+        assert_eq!(p.color, want, "pixel ({x}, {y})");
+    }
+}
+
+/// `trace_color_into` adding to counters that already hold a large sum: the ray budget counts
+/// this trace's rays alone, so the tree and the color are those of a fresh trace (kills `-` →
+/// `+` in the budget's count), and the sum grows by exactly that trace's counters.
+#[test]
+fn trace_color_into_keeps_the_budget_per_tree() {
+    let (scene, camera) = hall::shapes::glass_scene(1.0);
+    let tracer = Tracer::new(Settings {
+        ray_budget: 10,
+        ..Settings::default()
+    })
+    .unwrap();
+    let (o, d) = camera.ray(320.0, 260.0, 640, 480);
+    let fresh = tracer.trace_color(&scene, o, d).unwrap();
+    // The budget cuts this tree (kills `ray_budget != 0` → `== 0`).
+    assert!(fresh.counters.cut_by_budget > 0, "{:?}", fresh.counters);
+    let mut sum = hall::Counters {
+        primary: 1_000_000,
+        shadow: 3_000_000,
+        ..hall::Counters::default()
+    };
+    let c = tracer.trace_color_into(&scene, o, d, &mut sum).unwrap();
+    assert_eq!(c, fresh.color);
+    assert_eq!(sum.primary, 1_000_000 + fresh.counters.primary);
+    assert_eq!(sum.shadow, 3_000_000 + fresh.counters.shadow);
+    assert_eq!(sum.reflection, fresh.counters.reflection);
+    assert_eq!(sum.transmission, fresh.counters.transmission);
+    assert_eq!(sum.cut_by_budget, fresh.counters.cut_by_budget);
+}
+
+/// The ray weights share one Fresnel evaluation between Fsr and Fst only when they are the same
+/// angle-dependent factor: a dielectric Fsr with a Schlick Fst, and a constant Fsr equal to its
+/// Fst, each use Fst's own transmittance (kills `&&` → `||` and `==` → `!=` in `ray_weights`'
+/// test of the shared factor).
+#[test]
+fn ray_weights_share_fresnel_only_for_the_same_factor() {
+    use hall::{ShadingGeometry, shading};
+    let v = Vec3::new(0.6, 0.0, 0.8);
+    let g = ShadingGeometry::facing(v, Vec3::Z, hall::ior::AIR, hall::ior::GLASS);
+    let cos_v = g.n.dot(g.v);
+    for (fsr, fst) in [
+        (Fresnel::Dielectric, Fresnel::Schlick),
+        (
+            Fresnel::Constant(Rgb::new(0.3, 0.2, 0.1)),
+            Fresnel::Constant(Rgb::new(0.3, 0.2, 0.1)),
+        ),
+        (Fresnel::Dielectric, Fresnel::Dielectric),
+    ] {
+        let m = Material {
+            ksr: 0.4,
+            kst: 0.5,
+            fsr,
+            fst,
+            ..Material::glass()
+        };
+        let w = shading::ray_weights(&m, &g);
+        let want = m.fst.transmittance(cos_v, g.eta_v, g.eta_t) * m.kst;
+        assert_eq!(w.transmission, want, "{fsr:?} / {fst:?}");
+        let want_r = m.fsr.reflectance(cos_v, g.eta_v, g.eta_t) * m.ksr;
+        assert_eq!(w.reflection, want_r, "{fsr:?} / {fst:?}");
+    }
+}
+
+/// The transmitted highlight of a point light seen through a dispersive surface is the bands'
+/// sum of the light terms, each band with its own index, written out here (the gap issue 14's
+/// run left, and the mutants of the tracer's test for it: `nl < 0` → `nl == 0`, `&&` → `||`).
+/// A dispersive half-space under the viewer (an infinite plane, so the shadow ray from below it
+/// to the light crosses nothing), the light below it near the refracted view ray, a broad
+/// transmitted lobe so every band sees it.
+#[test]
+fn the_highlight_through_a_dispersive_surface_is_the_bands_sum() {
+    use hall::shading::LightTerms;
+    use hall::shapes::Plane;
+    use hall::spectral::{Bands, Dispersion};
+    use hall::{Shader, ShadingGeometry};
+    let m = Material {
+        n_t: 8.0,
+        ..Material::glass().with_dispersion(Dispersion::N_BK7)
+    };
+    let light = Light::point(Vec3::new(0.6, -2.0, 0.0), Rgb::new(1.0, 0.9, 0.8));
+    let scene = ListScene {
+        solids: Vec::new(),
+        shapes: vec![Shape::Plane(Plane::infinite(
+            Vec3::ZERO,
+            Vec3::Y,
+            Surface::Uniform(0),
+        ))],
+        materials: Materials::new(vec![m]).unwrap(),
+        lights: Lights::new(vec![light]).unwrap(),
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::BLACK),
+    };
+    let settings = Settings::default();
+    let tracer = Tracer::new(settings).unwrap();
+    let (o, d) = (Vec3::new(-1.0, 1.5, 0.0), Vec3::new(0.5, -0.75, 0.0));
+    let t = tracer.trace(&scene, o, d).unwrap();
+    let first = t.first.expect("the ray hits the plane");
+    let s = light.sample(first.point).unwrap();
+    let v = -d.normalize();
+    let mut want = Rgb::BLACK;
+    for band in Bands::new(settings.bands).unwrap().as_slice() {
+        let l = Some(band.wavelength);
+        let g = ShadingGeometry {
+            n: first.normal,
+            v,
+            eta_v: settings.outside.ior,
+            eta_t: m.ior_at(l),
+        };
+        let lt: LightTerms = hall::HallShader::POWF.light_terms(&m, &g, &s);
+        want += lt.specular_transmission * band.weight;
+    }
+    assert!(
+        want.min_channel() > 1e-3,
+        "the highlight is there: {want:?}"
+    );
+    let got = t.first_hit.specular_transmission_lights;
+    assert_eq!(got, want);
+    // And it is not the RGB highlight, which the bands' sum replaces.
+    let g = ShadingGeometry {
+        n: first.normal,
+        v,
+        eta_v: settings.outside.ior,
+        eta_t: m.ior,
+    };
+    let rgb = hall::HallShader::POWF
+        .light_terms(&m, &g, &s)
+        .specular_transmission;
+    assert_ne!(got, rgb);
+}
