@@ -1084,4 +1084,19 @@ fn the_highlight_through_a_dispersive_surface_is_the_bands_sum() {
         .light_terms(&m, &g, &s)
         .specular_transmission;
     assert_ne!(got, rgb);
+    // The same surface without dispersion: the RGB highlight itself, no bands (kills `&&` →
+    // `||` between the light's side and the scene's having a dispersive material).
+    let plain = Material {
+        dispersion: Dispersion::None,
+        ..m
+    };
+    let scene = ListScene {
+        materials: Materials::new(vec![plain]).unwrap(),
+        ..scene
+    };
+    let t = tracer.trace(&scene, o, d).unwrap();
+    let rgb = hall::HallShader::POWF
+        .light_terms(&plain, &g, &s)
+        .specular_transmission;
+    assert_eq!(t.first_hit.specular_transmission_lights, rgb);
 }
