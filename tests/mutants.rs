@@ -1100,3 +1100,41 @@ fn the_highlight_through_a_dispersive_surface_is_the_bands_sum() {
         .specular_transmission;
     assert_eq!(t.first_hit.specular_transmission_lights, rgb);
 }
+
+/// A scene whose every hit has a NaN normal: every trace fails.
+struct NanNormals(ListScene);
+
+impl Scene for NanNormals {
+    fn intersect(&self, ray: &Ray) -> Option<hall::Hit> {
+        Some(hall::Hit::new(1.0, ray.at(1.0), Vec3::NAN, 0))
+    }
+    fn materials(&self) -> &Materials {
+        self.0.materials()
+    }
+    fn lights(&self) -> &Lights {
+        self.0.lights()
+    }
+}
+
+/// Samples whose trace fails count as black and are counted, one each (kills `failed += 1` →
+/// `-=`, `*=` in `render_pixel_color_into`); their rays are counted too.
+#[test]
+fn failed_samples_are_counted_one_each() {
+    let (scene, camera) = hall::shapes::default_scene(1.0);
+    let bad = NanNormals(scene);
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let mut sum = hall::Counters::default();
+    let (c, failed) = hall::shapes::render_pixel_color_into(
+        &tracer,
+        &bad,
+        &camera,
+        (5, 5),
+        (64, 48),
+        4,
+        &mut sum,
+    );
+    assert_eq!((c, failed), (Rgb::BLACK, 4));
+    assert_eq!(sum.primary, 4);
+    let p = hall::shapes::render_pixel_color(&tracer, &bad, &camera, (5, 5), (64, 48), 9);
+    assert_eq!((p.color, p.failed, p.counters.primary), (Rgb::BLACK, 9, 9));
+}
