@@ -831,7 +831,7 @@ impl<Sh: Shader> Tracer<Sh> {
             // transmittance scales them afterwards.
             // Through a dispersive interface, the transmitted highlight is the bands' sum, each
             // with its own indices (both traces take this path, so they agree bit for bit).
-            let spectral = nl < 0.0 && ctx.dispersive && self.splits(m, f, node);
+            let spectral = nl < 0.0 && Self::splits(ctx, m, f, node);
             let lt = if B::ON || spectral {
                 let mut lt = self.shader.light_terms(m, g, &s);
                 if spectral {
@@ -920,7 +920,7 @@ impl<Sh: Shader> Tracer<Sh> {
                 node.branch
             }
         };
-        let splits = transmits && ctx.dispersive && self.splits(m, f, node);
+        let splits = transmits && Self::splits(ctx, m, f, node);
         // At a split the reflected ray carries each band's reflectance (a band's share under
         // total internal reflection included) weighted by the band, so the split neither makes
         // nor loses energy where the bands and the RGB index disagree about TIR; the RGB
@@ -991,11 +991,12 @@ impl<Sh: Shader> Tracer<Sh> {
     }
 
     /// Whether the transmitted branch splits into wavelength bands at this hit: an RGB ray at
-    /// an interface whose far side is dispersive, with bands on.
+    /// an interface whose far side is dispersive, with bands on (`ctx.dispersive`: bands on and
+    /// a dispersive material in the scene, so a scene without one stops at the first test).
     #[inline]
-    fn splits(&self, m: &Material, f: &Frame, node: &Node) -> bool {
-        node.wavelength.is_none()
-            && self.bands.is_some()
+    fn splits<S: Scene + ?Sized>(ctx: &Ctx<'_, S>, m: &Material, f: &Frame, node: &Node) -> bool {
+        ctx.dispersive
+            && node.wavelength.is_none()
             && (m.dispersion.is_dispersive()
                 || (!f.entering && node.media.below_top_level().dispersion.is_some()))
     }
