@@ -114,7 +114,7 @@ impl Light {
         if let Light::Point {
             position,
             intensity,
-            falloff: Falloff::None,
+            falloff,
         } = *self
         {
             let d = position - p;
@@ -123,6 +123,10 @@ impl Light {
                 // The common case, inline, in two comparisons: |d|² neither underflowed nor
                 // overflowed (nor NaN), so r > 0 is finite and d / r is unit.
                 let r = l2.sqrt();
+                let intensity = match falloff {
+                    Falloff::None => intensity,
+                    Falloff::InverseSquare => intensity * (1.0 / (r * r)).min(f32::MAX),
+                };
                 return Some(LightSample {
                     l: d / r,
                     distance: r,
@@ -130,38 +134,24 @@ impl Light {
                 });
             }
         }
-        self.sample_general(p)
+        self.sample_rare(p)
     }
 
-    /// [`Light::sample`] for every case: out of line, so the common one stays small where
-    /// the tracer inlines it.
+    /// [`Light::sample`] for what its inline case leaves: a point light whose |d|² overflowed
+    /// or underflowed, and directional lights. Out of line, so the common case stays small
+    /// where the tracer inlines it.
     #[inline(never)]
-    fn sample_general(&self, p: Vec3) -> Option<LightSample> {
+    fn sample_rare(&self, p: Vec3) -> Option<LightSample> {
         match *self {
             Light::Point {
                 position,
                 intensity,
                 falloff,
             } => {
-                let d = position - p;
-                let l2 = d.length_squared();
-                if l2 > f32::MIN_POSITIVE && l2 <= f32::MAX {
-                    // The common case, in two comparisons: |d|² neither underflowed nor
-                    // overflowed (nor NaN), so r > 0 is finite and d / r is unit.
-                    let r = l2.sqrt();
-                    let intensity = match falloff {
-                        Falloff::None => intensity,
-                        Falloff::InverseSquare => intensity * (1.0 / (r * r)).min(f32::MAX),
-                    };
-                    return Some(LightSample {
-                        l: d / r,
-                        distance: r,
-                        intensity,
-                    });
-                }
                 // |d|² overflowed (beyond about 1.8e19) or lost its precision to underflow
                 // (below about 1e-19): scale by the largest component before squaring.
                 // m = 0 or ∞ (or NaN) makes r NaN; a distance beyond f32::MAX is no sample.
+                let d = position - p;
                 let m = d.abs().max_element();
                 let r = m * (d / m).length();
                 if !(r > 0.0 && r <= f32::MAX) {
