@@ -509,15 +509,8 @@ impl<Sh: Shader> Tracer<Sh> {
         direction: Vec3,
     ) -> Result<ColorTrace, TraceError> {
         let mut counters = Counters::default();
-        let mut acc = Acc::<ColorOnly>::new(&mut counters);
-        self.run(
-            scene,
-            origin,
-            direction,
-            &mut acc,
-            &mut crate::record::NoRecord,
-        )?;
-        let (color, first) = (acc.color, acc.first);
+        let (color, first) =
+            self.run_color::<S, ColorOnly>(scene, origin, direction, &mut counters)?;
         Ok(ColorTrace {
             color,
             first,
@@ -562,7 +555,22 @@ impl<Sh: Shader> Tracer<Sh> {
         direction: Vec3,
         counters: &mut Counters,
     ) -> Result<Rgb, TraceError> {
-        let mut acc = Acc::<Bare>::new(counters);
+        Ok(self
+            .run_color::<S, Bare>(scene, origin, direction, counters)?
+            .0)
+    }
+
+    /// The color-only traces' common part: the tree with no breakdowns (`B` says whether the
+    /// first hit is kept) and no recorder, counting into `counters`.
+    #[inline(always)]
+    fn run_color<S: Scene + ?Sized, B: Breakdown>(
+        &self,
+        scene: &S,
+        origin: Vec3,
+        direction: Vec3,
+        counters: &mut Counters,
+    ) -> Result<(Rgb, Option<FirstHit>), TraceError> {
+        let mut acc = Acc::<B>::new(counters);
         self.run(
             scene,
             origin,
@@ -570,7 +578,7 @@ impl<Sh: Shader> Tracer<Sh> {
             &mut acc,
             &mut crate::record::NoRecord,
         )?;
-        Ok(acc.color)
+        Ok((acc.color, acc.first))
     }
 
     #[inline]
