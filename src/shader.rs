@@ -31,6 +31,25 @@ pub trait Shader: Sync {
         let t = self.light_terms(m, g, light);
         (t.specular_reflection + t.specular_transmission) + t.diffuse
     }
+    /// Returns `true` when, for material `m`, this shader's light terms are the diffuse term
+    /// alone, at every point and for every light: zero for a light with N·L ≤ 0, and for a
+    /// light with N·L > 0 zero highlights and a diffuse term equal to
+    /// [`Shader::diffuse_light_color`]. The tracer then shades such a material's lights in a
+    /// loop with no highlight code in it (the floor of most scenes: a Lambertian surface). The
+    /// default, `false`, is always correct; the Hall shader answers `true` for a material that
+    /// neither reflects nor transmits.
+    #[inline]
+    fn diffuse_only(&self, m: &Material) -> bool {
+        let _ = m;
+        false
+    }
+    /// Returns one light's color for a material for which [`Shader::diffuse_only`] is `true`
+    /// and a light with N·L > 0: [`Shader::light_color`], bit for bit (the default calls it),
+    /// computed without the highlight code.
+    #[inline]
+    fn diffuse_light_color(&self, m: &Material, g: &ShadingGeometry, light: &LightSample) -> Rgb {
+        self.light_color(m, g, light)
+    }
     /// Returns the ambient term for ambient light `ia`.
     fn ambient(&self, m: &Material, g: &ShadingGeometry, ia: Rgb) -> Rgb;
     /// Returns the weight of the reflected ray (black: no reflected ray is traced).
@@ -97,6 +116,14 @@ impl Shader for HallShader {
             PowerMethod::Integer => shading::light_color_with(m, g, light, PowerMethod::Integer),
             PowerMethod::Schlick => shading::light_color_with(m, g, light, PowerMethod::Schlick),
         }
+    }
+    #[inline]
+    fn diffuse_only(&self, m: &Material) -> bool {
+        !m.reflects() && !m.transmits()
+    }
+    #[inline]
+    fn diffuse_light_color(&self, m: &Material, g: &ShadingGeometry, light: &LightSample) -> Rgb {
+        shading::diffuse_light_color(m, g, light)
     }
     #[inline]
     fn ambient(&self, m: &Material, _g: &ShadingGeometry, ia: Rgb) -> Rgb {

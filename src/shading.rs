@@ -361,10 +361,7 @@ pub fn light_terms_with(
     let n_dot_l = g.n.dot(light.l);
     if n_dot_l > 0.0 {
         if m.diffuse() {
-            out.diffuse = light
-                .intensity
-                .mul_nn(m.fdr)
-                .scale_nn(m.kdr * n_dot_l.min(1.0));
+            out.diffuse = lambert(m, light.intensity, n_dot_l);
         }
         if m.reflects() {
             let (lobe, cos_f) = reflection_lobe(m, g, light.l, power);
@@ -404,6 +401,32 @@ pub fn light_color_with(
     } else {
         t.specular_transmission
     }
+}
+
+/// kdr · Il · Fdr · min(N·L, 1) for a light with `n_dot_l` = N·L > 0: one light's diffuse term.
+#[inline(always)]
+fn lambert(m: &Material, intensity: Rgb, n_dot_l: f32) -> Rgb {
+    intensity.mul_nn(m.fdr).scale_nn(m.kdr * n_dot_l.min(1.0))
+}
+
+/// Returns one light's color at a point for a material with no specular term (neither
+/// [`Material::reflects`] nor [`Material::transmits`]): [`light_color_with`]'s result for such a
+/// material, bit for bit, for any power method, without the highlight code. That is the
+/// diffuse term kdr · Il · Fdr · min(N·L, 1) for a light with N·L > 0, black otherwise (and
+/// for a black light, or a material with no diffuse part).
+///
+/// For a material that reflects or transmits this leaves its highlights out: call
+/// [`light_color_with`].
+#[inline]
+#[must_use]
+pub fn diffuse_light_color(m: &Material, g: &ShadingGeometry, light: &LightSample) -> Rgb {
+    let n_dot_l = g.n.dot(light.l);
+    if !(n_dot_l > 0.0) || !m.diffuse() {
+        return Rgb::BLACK;
+    }
+    // As light_color_with: the (zero) highlight plus the diffuse term, which differs from the
+    // diffuse term alone only in the sign of a zero channel.
+    Rgb::BLACK.add_nn(lambert(m, light.intensity, n_dot_l))
 }
 
 /// Returns ksr Σj Ilj Fsr(L·H) (N·Hj)^n: the highlights of lights on the viewer's side.

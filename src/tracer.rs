@@ -60,6 +60,7 @@
 use crate::attenuation::Attenuation;
 use crate::color::Rgb;
 use crate::error::{Problem, RayKind, TraceError};
+use crate::light::LightSample;
 use crate::material::Material;
 use crate::offset::Offset;
 use crate::optics::{reflect, refract};
@@ -827,6 +828,28 @@ impl<Sh: Shader> Tracer<Sh> {
         if !(lit_front || lit_back) {
             return color;
         }
+        if self.shader.diffuse_only(m) {
+            // Lights on the viewer's side only, each with the diffuse term alone: a loop with
+            // no highlight code in it (and so nothing but the shadow query called from it).
+            for light in ctx.scene.lights().as_slice() {
+                let Some(s) = light.sample(f.p) else { continue };
+                if !(g.n.dot(s.l) > 0.0) {
+                    continue;
+                }
+                let c = self.shader.diffuse_light_color(m, g, &s);
+                if c.is_black() {
+                    continue;
+                }
+                let Some(vis) = self.shadow(ctx, f, node, origins, &s, acc) else {
+                    continue;
+                };
+                color = color.add_nn(c.filtered(vis));
+                if B::ON {
+                    terms.diffuse_lights += c.filtered(vis);
+                }
+            }
+            return color;
+        }
         for light in ctx.scene.lights().as_slice() {
             let Some(s) = light.sample(f.p) else { continue };
             let nl = g.n.dot(s.l);
@@ -857,36 +880,9 @@ impl<Sh: Shader> Tracer<Sh> {
             if sum.is_black() {
                 continue;
             }
-            let near = f.ng.dot(s.l) >= 0.0;
-            let origin = origins.get(f, near);
-            let t_max = if s.distance.is_finite() {
-                (s.distance - (origin - f.p).dot(s.l)) * (1.0 - SHADOW_EPSILON)
-            } else {
-                f32::INFINITY
-            };
-            // A light closer to the surface than the offset origin (a large fixed offset, a
-            // light on the surface) has nothing in between that the offset does not skip: it is
-            // visible, with no query (and no ray with a negative t_max reaches the host).
-            let vis = if t_max > 0.0 {
-                acc.counters.shadow += 1;
-                let shadow = Ray::shadow(origin, s.l, t_max, node.depth);
-                match ctx
-                    .scene
-                    .occlusion(&shadow, self.settings.offset)
-                    .and_then(check_transmittance)
-                {
-                    Ok(vis) => vis,
-                    Err(p) => {
-                        acc.fail(p, RayKind::Shadow, node.depth);
-                        continue;
-                    }
-                }
-            } else {
-                Rgb::WHITE
-            };
-            if vis.is_black() {
+            let Some(vis) = self.shadow(ctx, f, node, origins, &s, acc) else {
                 continue;
-            }
+            };
             color = color.add_nn(sum.filtered(vis));
             if B::ON {
                 terms.specular_reflection_lights += lt.specular_reflection.filtered(vis);
@@ -895,6 +891,49 @@ impl<Sh: Shader> Tracer<Sh> {
             }
         }
         color
+    }
+
+    /// The transmittance toward the light of sample `s` from the hit of frame `f`, or `None`
+    /// when nothing gets through (an opaque occluder) or the query failed (the failure kept in
+    /// `acc`): the shadow ray leaves from the offset origin on the light's side and stops just
+    /// short of a point light.
+    #[inline(always)]
+    fn shadow<S: Scene + ?Sized, B: Breakdown>(
+        &self,
+        ctx: &Ctx<'_, S>,
+        f: &Frame,
+        node: &Node,
+        origins: &mut Origins,
+        s: &LightSample,
+        acc: &mut Acc<B>,
+    ) -> Option<Rgb> {
+        let near = f.ng.dot(s.l) >= 0.0;
+        let origin = origins.get(f, near);
+        let t_max = if s.distance.is_finite() {
+            (s.distance - (origin - f.p).dot(s.l)) * (1.0 - SHADOW_EPSILON)
+        } else {
+            f32::INFINITY
+        };
+        // A light closer to the surface than the offset origin (a large fixed offset, a light
+        // on the surface) has nothing in between that the offset does not skip: it is visible,
+        // with no query (and no ray with a negative t_max reaches the host).
+        if !(t_max > 0.0) {
+            return Some(Rgb::WHITE);
+        }
+        acc.counters.shadow += 1;
+        let shadow = Ray::shadow(origin, s.l, t_max, node.depth);
+        match ctx
+            .scene
+            .occlusion(&shadow, self.settings.offset)
+            .and_then(check_transmittance)
+        {
+            Ok(vis) if vis.is_black() => None,
+            Ok(vis) => Some(vis),
+            Err(p) => {
+                acc.fail(p, RayKind::Shadow, node.depth);
+                None
+            }
+        }
     }
 
     /// The reflected child (mirrored about the shading normal, or the geometric one when that

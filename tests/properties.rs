@@ -9,7 +9,7 @@
 
 use glam::Vec3;
 use hall::fresnel::{f0_from_indices, fresnel_dielectric, fresnel_schlick_dielectric};
-use hall::shading::{self, LightTerms};
+use hall::shading::{self, LightTerms, PowerMethod};
 use hall::{
     Attenuation, Fresnel, LightSample, Material, Rgb, ShadingGeometry, SpecularLobe,
     TransmissionLobe, half_vector, reflect, refract, transmission_half_vector,
@@ -587,6 +587,43 @@ proptest! {
             .flat_map(channels)
         {
             prop_assert!(x >= 0.0 && x.is_finite(), "term {x}: {t:?} {m:?} {g:?} {l}");
+        }
+    }
+
+    /// A material with no specular term (neither reflects nor transmits, by a zero coefficient
+    /// or a constant black Fresnel factor): the diffuse-only light color is the full light
+    /// color, bit for bit, for every power method, light side, intensity (black included) and
+    /// geometry, and the Hall shader says it is diffuse only exactly then.
+    #[test]
+    fn diffuse_light_color_is_the_light_color_of_a_non_specular_material(
+        (g, l) in geometry_and_light(),
+        m in bounded_material(),
+        i in prop_oneof![intensity(), Just(Rgb::BLACK)],
+        how in 0..4u8,
+    ) {
+        use hall::Shader;
+        let mut m = m;
+        match how {
+            0 => { m.ksr = 0.0; m.kst = 0.0; }
+            1 => { m.fsr = Fresnel::Constant(Rgb::BLACK); m.fst = Fresnel::Constant(Rgb::BLACK); }
+            2 => { m.ksr = 0.0; m.fst = Fresnel::Constant(Rgb::BLACK); }
+            _ => {}
+        }
+        let s = sample(l, i);
+        let specular = m.reflects() || m.transmits();
+        for p in [PowerMethod::Powf, PowerMethod::Integer, PowerMethod::Schlick] {
+            let shader = hall::HallShader::with_power(p);
+            prop_assert_eq!(shader.diffuse_only(&m), !specular);
+            if !specular {
+                let fast = shading::diffuse_light_color(&m, &g, &s);
+                let full = shading::light_color_with(&m, &g, &s, p);
+                prop_assert_eq!(fast.to_array().map(f32::to_bits), full.to_array().map(f32::to_bits));
+                prop_assert_eq!(shader.diffuse_light_color(&m, &g, &s), full);
+                // And it is the diffuse term alone: the highlights are zero.
+                let t = shading::light_terms_with(&m, &g, &s, p);
+                prop_assert_eq!(t.specular_reflection + t.specular_transmission, Rgb::BLACK);
+                prop_assert_eq!(t.diffuse, fast);
+            }
         }
     }
 

@@ -704,3 +704,84 @@ fn color_only_traces_are_the_full_traces_bit_for_bit() {
         hall::TraceError::InvalidRay(Problem::RayDirection)
     );
 }
+
+/// The Hall shader, with the diffuse-only fast path turned off: every hit goes through the
+/// general light loop.
+struct NoFastPath(hall::HallShader);
+
+impl hall::Shader for NoFastPath {
+    fn light_terms(
+        &self,
+        m: &Material,
+        g: &hall::ShadingGeometry,
+        light: &hall::LightSample,
+    ) -> hall::shading::LightTerms {
+        self.0.light_terms(m, g, light)
+    }
+    fn light_color(
+        &self,
+        m: &Material,
+        g: &hall::ShadingGeometry,
+        light: &hall::LightSample,
+    ) -> Rgb {
+        self.0.light_color(m, g, light)
+    }
+    fn ambient(&self, m: &Material, g: &hall::ShadingGeometry, ia: Rgb) -> Rgb {
+        self.0.ambient(m, g, ia)
+    }
+    fn reflection_weight(&self, m: &Material, g: &hall::ShadingGeometry) -> Rgb {
+        self.0.reflection_weight(m, g)
+    }
+    fn transmission_weight(&self, m: &Material, g: &hall::ShadingGeometry) -> Rgb {
+        self.0.transmission_weight(m, g)
+    }
+    fn ray_weights(&self, m: &Material, g: &hall::ShadingGeometry) -> hall::shading::RayWeights {
+        self.0.ray_weights(m, g)
+    }
+}
+
+/// The light loop for materials with only a diffuse term (`Shader::diffuse_only`) gives what
+/// the general loop gives, bit for bit: colors, every term, the first hit and the counters of
+/// every pixel, on the default scene (a Lambertian floor beside glass, a mirror and plastic)
+/// and on its all-diffuse variant, for both traces.
+#[test]
+fn diffuse_only_light_loop_matches_the_general_loop_bit_for_bit() {
+    let bits = |c: Rgb| c.to_array().map(f32::to_bits);
+    let fast = Tracer::new(Settings::default()).unwrap();
+    let general =
+        Tracer::with_shader(Settings::default(), NoFastPath(hall::HallShader::POWF)).unwrap();
+    let (w, h) = (48, 36);
+    for (name, (scene, cam)) in [
+        ("default", shapes::default_scene(1.0)),
+        ("diffuse", shapes::diffuse_scene(1.0)),
+    ] {
+        let mut diffuse_hits = 0;
+        for y in 0..h {
+            for x in 0..w {
+                let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+                let a = fast.trace(&scene, o, d).unwrap();
+                let b = general.trace(&scene, o, d).unwrap();
+                assert_eq!(bits(a.color), bits(b.color), "{name} ({x}, {y})");
+                assert_eq!(a.terms.to_array().map(bits), b.terms.to_array().map(bits));
+                assert_eq!(
+                    a.first_hit.to_array().map(bits),
+                    b.first_hit.to_array().map(bits)
+                );
+                assert_eq!(a.counters, b.counters, "{name} ({x}, {y})");
+                let c = fast.trace_color(&scene, o, d).unwrap();
+                assert_eq!((bits(c.color), c.counters), (bits(a.color), a.counters));
+                if let Some(f) = a.first {
+                    let m = scene.materials.get(f.material).unwrap();
+                    if hall::Shader::diffuse_only(fast.shader(), m) {
+                        diffuse_hits += 1;
+                    }
+                }
+            }
+        }
+        // The fast path was taken, and lights were shaded on it.
+        assert!(
+            diffuse_hits > w * h / 4,
+            "{name}: {diffuse_hits} diffuse first hits"
+        );
+    }
+}
