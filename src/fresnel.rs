@@ -15,6 +15,7 @@
 
 use crate::color::Rgb;
 use crate::optics::{cos_transmitted, valid_index};
+use glam::Vec3;
 
 /// Returns the exact unpolarized Fresnel reflectance of light in a medium of index `eta_i`
 /// meeting a dielectric of index `eta_t`, at incidence cosine `cos_i`.
@@ -46,9 +47,54 @@ pub fn fresnel_dielectric(cos_i: f32, eta_i: f32, eta_t: f32) -> f32 {
     let Some(cos_t) = cos_transmitted(c, eta_i / eta_t) else {
         return 1.0;
     };
+    dielectric(c, cos_t, eta_i, eta_t)
+}
+
+/// The exact dielectric reflectance from c = |cos θ_i| ≤ 1 and cos θ_t.
+#[inline]
+fn dielectric(c: f32, cos_t: f32, eta_i: f32, eta_t: f32) -> f32 {
     let r_par = (eta_t * c - eta_i * cos_t) / (eta_t * c + eta_i * cos_t);
     let r_perp = (eta_i * c - eta_t * cos_t) / (eta_i * c + eta_t * cos_t);
     0.5 * (r_par * r_par + r_perp * r_perp)
+}
+
+/// [`Fresnel::Dielectric`]'s reflectance at cosine N·V and [`refract`](crate::optics::refract)'s
+/// direction for the same viewer `v`, normal `n` and indices, bit for bit, with cos θ_t (a
+/// division and a square root) computed once for both: what a traced ray's weights need.
+#[inline]
+pub(crate) fn dielectric_and_refraction(
+    v: Vec3,
+    n: Vec3,
+    eta_i: f32,
+    eta_t: f32,
+) -> (Rgb, Option<Vec3>) {
+    let cos = n.dot(v);
+    if !valid_index(eta_i) || !valid_index(eta_t) || eta_i == eta_t || cos.is_nan() {
+        // The edge cases, as the two functions answer them.
+        return (
+            Fresnel::Dielectric.reflectance(cos, eta_i, eta_t),
+            crate::optics::refract(v, n, eta_i, eta_t),
+        );
+    }
+    // As refract: N flipped to V's side (Fresnel takes |cos|, the same cosine).
+    let (cos_i, n) = if cos < 0.0 { (-cos, -n) } else { (cos, n) };
+    let eta = eta_i / eta_t;
+    // cos_transmitted clamps cos_i to 1 itself, as fresnel_dielectric's min(1) does first.
+    let Some(cos_t) = cos_transmitted(cos_i, eta) else {
+        return (Rgb::WHITE, None);
+    };
+    let f = dielectric(cos_i.min(1.0), cos_t, eta_i, eta_t);
+    (
+        clamp_unit(Rgb::splat(f)),
+        crate::optics::refracted(v, n, cos_i, eta, cos_t),
+    )
+}
+
+/// Each channel clamped to \[0, 1\], NaN kept: what [`Fresnel::reflectance`] applies to every
+/// formula's result.
+#[inline]
+fn clamp_unit(f: Rgb) -> Rgb {
+    f.map(|x| x.clamp(0.0, 1.0))
 }
 
 /// Returns Schlick's approximation F0 + (1 − F0)(1 − c)⁵, with `c = |cos_i|` clamped to 1.
@@ -250,6 +296,16 @@ impl Fresnel {
     #[inline]
     #[must_use]
     pub fn reflectance(&self, cos_i: f32, eta_i: f32, eta_t: f32) -> Rgb {
+        // A constant (a mirror's, a plastic's) inline, the formulas out of line.
+        match *self {
+            Fresnel::Constant(c) => c,
+            _ => self.reflectance_by_formula(cos_i, eta_i, eta_t),
+        }
+    }
+
+    /// [`Fresnel::reflectance`] for every choice but the constant.
+    #[inline(never)]
+    fn reflectance_by_formula(&self, cos_i: f32, eta_i: f32, eta_t: f32) -> Rgb {
         let f = match *self {
             Fresnel::Constant(c) => return c,
             Fresnel::Schlick => Rgb::splat(fresnel_schlick_dielectric(cos_i, eta_i, eta_t)),
@@ -263,7 +319,7 @@ impl Fresnel {
         };
         // In [0, 1] by construction for valid input (F0 ≤ 1); the clamp (NaN-preserving) keeps a
         // rounding or an out-of-range F0 from transmitting a negative amount.
-        f.map(|x| x.clamp(0.0, 1.0))
+        clamp_unit(f)
     }
 
     /// Returns the transmittance Fst for light in medium `eta_i` meeting medium `eta_t` at
@@ -298,6 +354,74 @@ impl Fresnel {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// The shared evaluation for a traced ray gives what the two functions give, bit for bit:
+    /// a sweep of viewer directions on both sides (normal, grazing, ±0, past 1 by rounding,
+    /// NaN) and of index pairs (ordinary, denser side with TIR, matched, absurd ratios, not
+    /// positive or not finite).
+    #[test]
+    fn dielectric_and_refraction_is_the_two_functions_bit_for_bit() {
+        let bits = |c: Rgb| c.to_array().map(f32::to_bits);
+        let dir = |t: Option<Vec3>| t.map(|t| t.to_array().map(f32::to_bits));
+        let etas = [
+            1.0,
+            1.0003,
+            1.33,
+            1.5,
+            2.42,
+            0.75,
+            1e-7,
+            3e6,
+            0.0,
+            -1.0,
+            f32::INFINITY,
+            f32::NAN,
+        ];
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut n_cases = 0;
+        let normals = [Vec3::Z, Vec3::new(0.6, 0.0, 0.8), Vec3::new(0.0, -1.0, 0.0)];
+        for n in normals {
+            let (a, b) = n.any_orthonormal_pair();
+            for k in 0..2000 {
+                // Cosines uniform, and log-uniform toward grazing, on both sides; a few exact.
+                let c = match k {
+                    0 => 0.0,
+                    1 => -0.0,
+                    2 => 1.0,
+                    3 => -1.0,
+                    4 => f32::NAN,
+                    _ if k % 2 == 0 => 2.0 * next() - 1.0,
+                    _ => 10f32.powf(-7.0 * next()) * if next() < 0.5 { -1.0 } else { 1.0 },
+                };
+                let s = (1.0 - c * c).max(0.0).sqrt();
+                let phi = core::f32::consts::TAU * next();
+                let mut v = c * n + s * (phi.cos() * a + phi.sin() * b);
+                if k == 5 {
+                    v = n * 1.000_000_1; // |n·v| just above 1
+                }
+                for &eta_i in &etas {
+                    for &eta_t in &etas {
+                        let (f, t) = dielectric_and_refraction(v, n, eta_i, eta_t);
+                        let cos = n.dot(v);
+                        assert_eq!(
+                            bits(f),
+                            bits(Fresnel::Dielectric.reflectance(cos, eta_i, eta_t)),
+                            "{v} {n} {eta_i} {eta_t}"
+                        );
+                        assert_eq!(dir(t), dir(crate::optics::refract(v, n, eta_i, eta_t)));
+                        n_cases += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(n_cases, 3 * 2000 * 144);
+    }
 
     // Mitsuba 3's test_fresnel.py cases.
     #[test]

@@ -172,6 +172,13 @@ pub fn refract(v: Vec3, n: Vec3, eta_i: f32, eta_t: f32) -> Option<Vec3> {
     }
     let eta = eta_i / eta_t;
     let cos_t = cos_transmitted(cos_i, eta)?;
+    refracted(v, n, cos_i, eta, cos_t)
+}
+
+/// [`refract`]'s direction once its pieces are known: `n` flipped to `v`'s side, `cos_i` = n·v
+/// ≥ 0 (not yet clamped), η = η_i/η_t and `cos_t` from [`cos_transmitted`] (not TIR).
+#[inline]
+pub(crate) fn refracted(v: Vec3, n: Vec3, cos_i: f32, eta: f32, cos_t: f32) -> Option<Vec3> {
     let c = cos_i.min(1.0);
     // −η·(v − c·n) − cos_t·n, the same vector as (η·c − cos_t)·n − η·v, but the tangential part
     // is taken before scaling by η: with a large index ratio η·c and η·v·n would cancel.

@@ -25,6 +25,7 @@
 
 use crate::attenuation::Attenuation;
 use crate::color::Rgb;
+use crate::fresnel::Fresnel;
 use crate::light::LightSample;
 use crate::material::{Material, SpecularLobe, TransmissionLobe};
 use crate::optics::{half_vector, reflect, refract, transmission_half_vector};
@@ -567,14 +568,21 @@ pub struct RayWeights {
 pub fn ray_weights(m: &Material, g: &ShadingGeometry) -> RayWeights {
     let cos_v = g.n.dot(g.v);
     let transmits = m.transmits();
-    let t = if transmits {
-        refract(g.v, g.n, g.eta_v, g.eta_t)
-    } else {
-        None
-    };
     let shared = m.fsr.depends_on_angle() && m.fst == m.fsr;
-    let fr =
-        (m.reflects() || (transmits && shared)).then(|| m.fsr.reflectance(cos_v, g.eta_v, g.eta_t));
+    let (t, fr) = if transmits && shared && m.fsr == Fresnel::Dielectric {
+        // Glass: the refraction and the Fresnel factor share cos θ_t.
+        let (f, t) = crate::fresnel::dielectric_and_refraction(g.v, g.n, g.eta_v, g.eta_t);
+        (t, Some(f))
+    } else {
+        let t = if transmits {
+            refract(g.v, g.n, g.eta_v, g.eta_t)
+        } else {
+            None
+        };
+        let fr = (m.reflects() || (transmits && shared))
+            .then(|| m.fsr.reflectance(cos_v, g.eta_v, g.eta_t));
+        (t, fr)
+    };
     let mut out = RayWeights {
         reflection: match fr {
             Some(f) if m.reflects() => f.scale_nn(m.ksr),
