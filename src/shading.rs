@@ -413,11 +413,14 @@ fn lambert(m: &Material, intensity: Rgb, n_dot_l: f32) -> Rgb {
 /// Returns one light's color at a point for a material with no specular term (neither
 /// [`Material::reflects`] nor [`Material::transmits`]): [`light_color_with`]'s result for such a
 /// material, bit for bit, for any power method, without the highlight code. That is the
-/// diffuse term kdr · Il · Fdr · min(N·L, 1) for a light with N·L > 0, black otherwise (and
-/// for a black light, or a material with no diffuse part).
+/// diffuse term kdr · Il · Fdr · min(N·L, 1) for a light with N·L > 0 (N·L is `g.n · light.l`,
+/// both unit, L toward the light), black otherwise (and for a black light, or a material with
+/// no diffuse part).
 ///
-/// For a material that reflects or transmits this leaves its highlights out: call
-/// [`light_color_with`].
+/// The equality holds for the finite, non-negative coefficients and intensities that
+/// [`Material::validate`] and light validation guarantee; [`light_color_with`] also returns
+/// black for a black light with a non-finite Fdr, where this returns NaN. For a material that
+/// reflects or transmits this leaves its highlights out: call [`light_color_with`].
 #[inline]
 #[must_use]
 pub fn diffuse_light_color(m: &Material, g: &ShadingGeometry, light: &LightSample) -> Rgb {
