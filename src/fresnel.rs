@@ -358,7 +358,7 @@ mod tests {
     /// The shared evaluation for a traced ray gives what the two functions give, bit for bit:
     /// a sweep of viewer directions on both sides (normal, grazing, ±0, past 1 by rounding,
     /// NaN) and of index pairs (ordinary, denser side with TIR, matched, absurd ratios, not
-    /// positive or not finite).
+    /// positive or not finite, and two negative ones whose ratio looks ordinary).
     #[test]
     fn dielectric_and_refraction_is_the_two_functions_bit_for_bit() {
         let bits = |c: Rgb| c.to_array().map(f32::to_bits);
@@ -374,6 +374,7 @@ mod tests {
             3e6,
             0.0,
             -1.0,
+            -2.0,
             f32::INFINITY,
             f32::NAN,
         ];
@@ -420,7 +421,7 @@ mod tests {
                 }
             }
         }
-        assert_eq!(n_cases, 3 * 2000 * 144);
+        assert_eq!(n_cases, 3 * 2000 * 169);
     }
 
     // Mitsuba 3's test_fresnel.py cases.
