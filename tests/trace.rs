@@ -740,16 +740,60 @@ impl hall::Shader for NoFastPath {
     }
 }
 
+/// The Hall shader's diffuse-only answer with the trait's default diffuse light color (the
+/// full light color): what a host's shader that only implements `diffuse_only` gets.
+struct DefaultDiffuseColor(hall::HallShader);
+
+impl hall::Shader for DefaultDiffuseColor {
+    fn light_terms(
+        &self,
+        m: &Material,
+        g: &hall::ShadingGeometry,
+        light: &hall::LightSample,
+    ) -> hall::shading::LightTerms {
+        self.0.light_terms(m, g, light)
+    }
+    fn light_color(
+        &self,
+        m: &Material,
+        g: &hall::ShadingGeometry,
+        light: &hall::LightSample,
+    ) -> Rgb {
+        self.0.light_color(m, g, light)
+    }
+    fn diffuse_only(&self, m: &Material) -> bool {
+        self.0.diffuse_only(m)
+    }
+    fn ambient(&self, m: &Material, g: &hall::ShadingGeometry, ia: Rgb) -> Rgb {
+        self.0.ambient(m, g, ia)
+    }
+    fn reflection_weight(&self, m: &Material, g: &hall::ShadingGeometry) -> Rgb {
+        self.0.reflection_weight(m, g)
+    }
+    fn transmission_weight(&self, m: &Material, g: &hall::ShadingGeometry) -> Rgb {
+        self.0.transmission_weight(m, g)
+    }
+    fn ray_weights(&self, m: &Material, g: &hall::ShadingGeometry) -> hall::shading::RayWeights {
+        self.0.ray_weights(m, g)
+    }
+}
+
 /// The light loop for materials with only a diffuse term (`Shader::diffuse_only`) gives what
 /// the general loop gives, bit for bit: colors, every term, the first hit and the counters of
 /// every pixel, on the default scene (a Lambertian floor beside glass, a mirror and plastic)
-/// and on its all-diffuse variant, for both traces.
+/// and on its all-diffuse variant, for both traces, and with the trait's default
+/// `diffuse_light_color`.
 #[test]
 fn diffuse_only_light_loop_matches_the_general_loop_bit_for_bit() {
     let bits = |c: Rgb| c.to_array().map(f32::to_bits);
     let fast = Tracer::new(Settings::default()).unwrap();
     let general =
         Tracer::with_shader(Settings::default(), NoFastPath(hall::HallShader::POWF)).unwrap();
+    let default_color = Tracer::with_shader(
+        Settings::default(),
+        DefaultDiffuseColor(hall::HallShader::POWF),
+    )
+    .unwrap();
     let (w, h) = (48, 36);
     for (name, (scene, cam)) in [
         ("default", shapes::default_scene(1.0)),
@@ -770,6 +814,10 @@ fn diffuse_only_light_loop_matches_the_general_loop_bit_for_bit() {
                 assert_eq!(a.counters, b.counters, "{name} ({x}, {y})");
                 let c = fast.trace_color(&scene, o, d).unwrap();
                 assert_eq!((bits(c.color), c.counters), (bits(a.color), a.counters));
+                // The trait's default diffuse light color: the same again.
+                let e = default_color.trace(&scene, o, d).unwrap();
+                assert_eq!((bits(e.color), e.counters), (bits(a.color), a.counters));
+                assert_eq!(e.terms.to_array().map(bits), a.terms.to_array().map(bits));
                 if let Some(f) = a.first {
                     let m = scene.materials.get(f.material).unwrap();
                     if hall::Shader::diffuse_only(fast.shader(), m) {
