@@ -1138,3 +1138,52 @@ fn failed_samples_are_counted_one_each() {
     let p = hall::shapes::render_pixel_color(&tracer, &bad, &camera, (5, 5), (64, 48), 9);
     assert_eq!((p.color, p.failed, p.counters.primary), (Rgb::BLACK, 9, 9));
 }
+
+// src/tracer.rs `Tracer::shadow`: the shadow ray's length `(d − (o − p)·l)(1 − ε)` with `−` →
+// `+`, and the no-query case `t_max > 0` → `>=`, survived round 3's run (the suite's lights are
+// far from every surface compared with the offset). With a large fixed offset (0.5 along the
+// floor's normal) both show: a shelf just above the lamp must not shadow the floor (the ray
+// ends at the lamp, not an offset past it), and a lamp exactly at the offset origin is visible
+// with no query at all.
+#[test]
+fn a_shadow_ray_ends_at_its_light_and_a_light_at_the_offset_origin_needs_no_query() {
+    use hall::shapes::Plane;
+    let plane = |y: f32, ny: f32| {
+        Shape::Plane(Plane {
+            point: Vec3::new(0.0, y, 0.0),
+            normal: Vec3::new(0.0, ny, 0.0),
+            surface: Surface::Uniform(0),
+            extent: f32::INFINITY,
+        })
+    };
+    let room = |shelf: bool, lamp_y: f32| ListScene {
+        solids: Vec::new(),
+        shapes: if shelf {
+            vec![plane(0.0, 1.0), plane(1.5, -1.0)]
+        } else {
+            vec![plane(0.0, 1.0)]
+        },
+        materials: Materials::new(vec![Material::matte(Rgb::splat(0.8))]).unwrap(),
+        lights: Lights::new(vec![Light::point(Vec3::new(0.0, lamp_y, 0.0), Rgb::WHITE)]).unwrap(),
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::BLACK),
+    };
+    let tracer = Tracer::new(Settings {
+        offset: Offset::Fixed(0.5),
+        ..Settings::default()
+    })
+    .unwrap();
+    let from = Vec3::new(0.0, 0.4, 0.0);
+    // The lamp at height 1, the offset origin at 0.5: the shadow ray is 0.5 long (less ε), the
+    // shelf 1.0 away.
+    let open = tracer.trace(&room(false, 1.0), from, -Vec3::Y).unwrap();
+    let shelved = tracer.trace(&room(true, 1.0), from, -Vec3::Y).unwrap();
+    assert!(open.color.r > 0.0);
+    assert_eq!(shelved.color, open.color);
+    assert_eq!(shelved.counters.shadow, 1);
+    // The lamp at the offset origin itself: nothing lies between, no shadow ray is cast, and
+    // the floor is lit (the shelf is above it).
+    let at_origin = tracer.trace(&room(true, 0.5), from, -Vec3::Y).unwrap();
+    assert!(at_origin.color.r > 0.0);
+    assert_eq!(at_origin.counters.shadow, 0);
+}
