@@ -36,8 +36,8 @@ pub trait Shader: Sync {
     /// light with N·L > 0 zero highlights and a diffuse term equal to
     /// [`Shader::diffuse_light_color`]. The tracer then shades such a material's lights in a
     /// loop with no highlight code in it (the floor of most scenes: a Lambertian surface). The
-    /// default, `false`, is always correct; the Hall shader answers `true` for a material that
-    /// neither reflects nor transmits.
+    /// default, `false`, is always correct; the Hall and Phong shaders answer `true` for a
+    /// material that neither reflects nor transmits.
     #[inline]
     fn diffuse_only(&self, m: &Material) -> bool {
         let _ = m;
@@ -182,6 +182,18 @@ impl Shader for PhongShader {
             out.specular_transmission = light.intensity * Self::ct(m, g) * (m.kst * lobe);
         }
         out
+    }
+    fn diffuse_only(&self, m: &Material) -> bool {
+        !m.reflects() && !m.transmits()
+    }
+    fn diffuse_light_color(&self, m: &Material, g: &ShadingGeometry, light: &LightSample) -> Rgb {
+        let nl = g.n.dot(light.l);
+        if !(nl > 0.0) || !m.diffuse() {
+            return Rgb::BLACK;
+        }
+        // As the default light color sums it: (highlight + transmitted highlight) + diffuse,
+        // both highlights zero.
+        Rgb::BLACK + light.intensity * m.fdr * (m.kdr * nl.min(1.0))
     }
     fn ambient(&self, m: &Material, _g: &ShadingGeometry, ia: Rgb) -> Rgb {
         shading::ambient(m, ia)

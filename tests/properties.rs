@@ -593,7 +593,8 @@ proptest! {
     /// A material with no specular term (neither reflects nor transmits, by a zero coefficient
     /// or a constant black Fresnel factor): the diffuse-only light color is the full light
     /// color, bit for bit, for every power method, light side, intensity (black included) and
-    /// geometry, and the Hall shader says it is diffuse only exactly then.
+    /// geometry, and the Hall shader says it is diffuse only exactly then; the same for the
+    /// Phong shader.
     #[test]
     fn diffuse_light_color_is_the_light_color_of_a_non_specular_material(
         (g, l) in geometry_and_light(),
@@ -624,6 +625,15 @@ proptest! {
                 prop_assert_eq!(t.specular_reflection + t.specular_transmission, Rgb::BLACK);
                 prop_assert_eq!(t.diffuse, fast);
             }
+        }
+        // The Phong shader's, against its own light color.
+        let phong = hall::PhongShader;
+        prop_assert_eq!(phong.diffuse_only(&m), !specular);
+        if !specular {
+            prop_assert_eq!(
+                phong.diffuse_light_color(&m, &g, &s).to_array().map(f32::to_bits),
+                phong.light_color(&m, &g, &s).to_array().map(f32::to_bits)
+            );
         }
     }
 

@@ -705,11 +705,11 @@ fn color_only_traces_are_the_full_traces_bit_for_bit() {
     );
 }
 
-/// The Hall shader, with the diffuse-only fast path turned off: every hit goes through the
-/// general light loop.
-struct NoFastPath(hall::HallShader);
+/// A shader with the diffuse-only fast path turned off: every hit goes through the general
+/// light loop.
+struct NoFastPath<S>(S);
 
-impl hall::Shader for NoFastPath {
+impl<S: hall::Shader> hall::Shader for NoFastPath<S> {
     fn light_terms(
         &self,
         m: &Material,
@@ -740,11 +740,11 @@ impl hall::Shader for NoFastPath {
     }
 }
 
-/// The Hall shader's diffuse-only answer with the trait's default diffuse light color (the
-/// full light color): what a host's shader that only implements `diffuse_only` gets.
-struct DefaultDiffuseColor(hall::HallShader);
+/// A shader's diffuse-only answer with the trait's default diffuse light color (the full light
+/// color): what a host's shader that only implements `diffuse_only` gets.
+struct DefaultDiffuseColor<S>(S);
 
-impl hall::Shader for DefaultDiffuseColor {
+impl<S: hall::Shader> hall::Shader for DefaultDiffuseColor<S> {
     fn light_terms(
         &self,
         m: &Material,
@@ -781,19 +781,20 @@ impl hall::Shader for DefaultDiffuseColor {
 /// The light loop for materials with only a diffuse term (`Shader::diffuse_only`) gives what
 /// the general loop gives, bit for bit: colors, every term, the first hit and the counters of
 /// every pixel, on the default scene (a Lambertian floor beside glass, a mirror and plastic)
-/// and on its all-diffuse variant, for both traces, and with the trait's default
-/// `diffuse_light_color`.
+/// and on its all-diffuse variant, for both traces, with the trait's default
+/// `diffuse_light_color`, for the Hall and the Phong shader.
 #[test]
 fn diffuse_only_light_loop_matches_the_general_loop_bit_for_bit() {
+    diffuse_only_matches_for(hall::HallShader::POWF);
+    diffuse_only_matches_for(hall::PhongShader);
+}
+
+fn diffuse_only_matches_for<S: hall::Shader + Copy>(shader: S) {
     let bits = |c: Rgb| c.to_array().map(f32::to_bits);
-    let fast = Tracer::new(Settings::default()).unwrap();
-    let general =
-        Tracer::with_shader(Settings::default(), NoFastPath(hall::HallShader::POWF)).unwrap();
-    let default_color = Tracer::with_shader(
-        Settings::default(),
-        DefaultDiffuseColor(hall::HallShader::POWF),
-    )
-    .unwrap();
+    let fast = Tracer::with_shader(Settings::default(), shader).unwrap();
+    let general = Tracer::with_shader(Settings::default(), NoFastPath(shader)).unwrap();
+    let default_color =
+        Tracer::with_shader(Settings::default(), DefaultDiffuseColor(shader)).unwrap();
     let (w, h) = (48, 36);
     for (name, (scene, cam)) in [
         ("default", shapes::default_scene(1.0)),
