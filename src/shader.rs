@@ -160,6 +160,12 @@ impl PhongShader {
     fn ct(m: &Material, g: &ShadingGeometry) -> Rgb {
         m.fst.transmittance(1.0, g.eta_v, g.eta_t)
     }
+    /// kd · Il · Cd · min(N·L, 1) for a light with `nl` = N·L > 0: the one diffuse formula of
+    /// both light paths.
+    #[inline]
+    fn diffuse(m: &Material, light: &LightSample, nl: f32) -> Rgb {
+        light.intensity * m.fdr * (m.kdr * nl.min(1.0))
+    }
 }
 
 impl Shader for PhongShader {
@@ -168,7 +174,7 @@ impl Shader for PhongShader {
         let nl = g.n.dot(light.l);
         if nl > 0.0 {
             if m.diffuse() {
-                out.diffuse = light.intensity * m.fdr * (m.kdr * nl.min(1.0));
+                out.diffuse = Self::diffuse(m, light, nl);
             }
             if m.reflects() {
                 let lobe = shading::specular_power(reflect(light.l, g.n).dot(g.v), m.n);
@@ -193,7 +199,7 @@ impl Shader for PhongShader {
         }
         // As the default light color sums it: (highlight + transmitted highlight) + diffuse,
         // both highlights zero.
-        Rgb::BLACK + light.intensity * m.fdr * (m.kdr * nl.min(1.0))
+        Rgb::BLACK + Self::diffuse(m, light, nl)
     }
     fn ambient(&self, m: &Material, _g: &ShadingGeometry, ia: Rgb) -> Rgb {
         shading::ambient(m, ia)
