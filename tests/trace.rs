@@ -705,53 +705,24 @@ fn color_only_traces_are_the_full_traces_bit_for_bit() {
     );
 }
 
-/// A shader with the diffuse-only fast path turned off: every hit goes through the general
-/// light loop.
-struct NoFastPath<S>(S);
-
-impl<S: hall::Shader> hall::Shader for NoFastPath<S> {
-    fn light_terms(
-        &self,
-        m: &Material,
-        g: &hall::ShadingGeometry,
-        light: &hall::LightSample,
-    ) -> hall::shading::LightTerms {
-        self.0.light_terms(m, g, light)
-    }
-    fn light_color(
-        &self,
-        m: &Material,
-        g: &hall::ShadingGeometry,
-        light: &hall::LightSample,
-    ) -> Rgb {
-        self.0.light_color(m, g, light)
-    }
-    fn ambient(&self, m: &Material, g: &hall::ShadingGeometry, ia: Rgb) -> Rgb {
-        self.0.ambient(m, g, ia)
-    }
-    fn reflection_weight(&self, m: &Material, g: &hall::ShadingGeometry) -> Rgb {
-        self.0.reflection_weight(m, g)
-    }
-    fn transmission_weight(&self, m: &Material, g: &hall::ShadingGeometry) -> Rgb {
-        self.0.transmission_weight(m, g)
-    }
-    fn ray_weights(&self, m: &Material, g: &hall::ShadingGeometry) -> hall::shading::RayWeights {
-        self.0.ray_weights(m, g)
-    }
+/// A shader's light terms, weights and ambient, with its diffuse-only answer passed on
+/// (`fast_path`) or replaced by `false`, and the trait's default `diffuse_light_color` (the
+/// full light color): without the fast path every hit goes through the general light loop;
+/// with it, the loop gets what a host's shader that implements only `diffuse_only` gives.
+#[derive(Clone, Copy)]
+struct Delegate<S> {
+    shader: S,
+    fast_path: bool,
 }
 
-/// A shader's diffuse-only answer with the trait's default diffuse light color (the full light
-/// color): what a host's shader that only implements `diffuse_only` gets.
-struct DefaultDiffuseColor<S>(S);
-
-impl<S: hall::Shader> hall::Shader for DefaultDiffuseColor<S> {
+impl<S: hall::Shader> hall::Shader for Delegate<S> {
     fn light_terms(
         &self,
         m: &Material,
         g: &hall::ShadingGeometry,
         light: &hall::LightSample,
     ) -> hall::shading::LightTerms {
-        self.0.light_terms(m, g, light)
+        self.shader.light_terms(m, g, light)
     }
     fn light_color(
         &self,
@@ -759,22 +730,22 @@ impl<S: hall::Shader> hall::Shader for DefaultDiffuseColor<S> {
         g: &hall::ShadingGeometry,
         light: &hall::LightSample,
     ) -> Rgb {
-        self.0.light_color(m, g, light)
+        self.shader.light_color(m, g, light)
     }
     fn diffuse_only(&self, m: &Material) -> bool {
-        self.0.diffuse_only(m)
+        self.fast_path && self.shader.diffuse_only(m)
     }
     fn ambient(&self, m: &Material, g: &hall::ShadingGeometry, ia: Rgb) -> Rgb {
-        self.0.ambient(m, g, ia)
+        self.shader.ambient(m, g, ia)
     }
     fn reflection_weight(&self, m: &Material, g: &hall::ShadingGeometry) -> Rgb {
-        self.0.reflection_weight(m, g)
+        self.shader.reflection_weight(m, g)
     }
     fn transmission_weight(&self, m: &Material, g: &hall::ShadingGeometry) -> Rgb {
-        self.0.transmission_weight(m, g)
+        self.shader.transmission_weight(m, g)
     }
     fn ray_weights(&self, m: &Material, g: &hall::ShadingGeometry) -> hall::shading::RayWeights {
-        self.0.ray_weights(m, g)
+        self.shader.ray_weights(m, g)
     }
 }
 
@@ -792,9 +763,10 @@ fn diffuse_only_light_loop_matches_the_general_loop_bit_for_bit() {
 fn diffuse_only_matches_for<S: hall::Shader + Copy>(shader: S) {
     let bits = |c: Rgb| c.to_array().map(f32::to_bits);
     let fast = Tracer::with_shader(Settings::default(), shader).unwrap();
-    let general = Tracer::with_shader(Settings::default(), NoFastPath(shader)).unwrap();
-    let default_color =
-        Tracer::with_shader(Settings::default(), DefaultDiffuseColor(shader)).unwrap();
+    let delegate = |fast_path| {
+        Tracer::with_shader(Settings::default(), Delegate { shader, fast_path }).unwrap()
+    };
+    let (general, default_color) = (delegate(false), delegate(true));
     let (w, h) = (48, 36);
     for (name, (scene, cam)) in [
         ("default", shapes::default_scene(1.0)),
