@@ -740,13 +740,9 @@ fn error_bound_offset_scales_with_the_normals_l1_norm() {
     assert!((q.y - (100.0 - 0.8 * d)).abs() < 2e-5, "{q}");
 }
 
-// src/tracer.rs `direct_light`, cargo-mutants on 5c8227f: the shadow ray's t_max,
-// (distance − (origin − p)·L)·(1 − SHADOW_EPSILON), had survivors (`*` → `/`, either `−` → `/`):
-// with no occluder at or beyond a light, nothing noticed a shadow ray that ran past it. A lamp
-// on the ceiling is the case: the ceiling lies exactly at the light's distance and must not
-// shadow the floor it lights.
-#[test]
-fn a_light_on_the_ceiling_is_not_shadowed_by_the_ceiling() {
+/// A matte floor (the plane y = 0 facing up), with a ceiling facing down at height `ceiling`
+/// if given, black ambient and sky, and one white point lamp on the y axis at height `lamp_y`.
+fn matte_room(ceiling: Option<f32>, lamp_y: f32) -> ListScene {
     use hall::shapes::Plane;
     let plane = |y: f32, ny: f32| {
         Shape::Plane(Plane {
@@ -756,23 +752,34 @@ fn a_light_on_the_ceiling_is_not_shadowed_by_the_ceiling() {
             extent: f32::INFINITY,
         })
     };
-    let room = |ceiling: bool| ListScene {
+    let mut shapes = vec![plane(0.0, 1.0)];
+    shapes.extend(ceiling.map(|y| plane(y, -1.0)));
+    ListScene {
         solids: Vec::new(),
-        shapes: if ceiling {
-            vec![plane(0.0, 1.0), plane(1.0, -1.0)]
-        } else {
-            vec![plane(0.0, 1.0)]
-        },
+        shapes,
         materials: Materials::new(vec![Material::matte(Rgb::splat(0.8))]).unwrap(),
-        lights: Lights::new(vec![Light::point(Vec3::new(0.0, 1.0, 0.0), Rgb::WHITE)]).unwrap(),
+        lights: Lights::new(vec![Light::point(Vec3::new(0.0, lamp_y, 0.0), Rgb::WHITE)]).unwrap(),
         ambient: Rgb::BLACK,
         sky: Sky::uniform(Rgb::BLACK),
-    };
+    }
+}
+
+// src/tracer.rs `direct_light`, cargo-mutants on 5c8227f: the shadow ray's t_max,
+// (distance − (origin − p)·L)·(1 − SHADOW_EPSILON), had survivors (`*` → `/`, either `−` → `/`):
+// with no occluder at or beyond a light, nothing noticed a shadow ray that ran past it. A lamp
+// on the ceiling is the case: the ceiling lies exactly at the light's distance and must not
+// shadow the floor it lights.
+#[test]
+fn a_light_on_the_ceiling_is_not_shadowed_by_the_ceiling() {
     let tracer = Tracer::new(Settings::default()).unwrap();
     for x in [0.0f32, 0.3, 2.0, 10.0] {
         let from = Vec3::new(x, 0.5, 0.1);
-        let lit = tracer.trace(&room(false), from, -Vec3::Y).unwrap();
-        let under = tracer.trace(&room(true), from, -Vec3::Y).unwrap();
+        let lit = tracer
+            .trace(&matte_room(None, 1.0), from, -Vec3::Y)
+            .unwrap();
+        let under = tracer
+            .trace(&matte_room(Some(1.0), 1.0), from, -Vec3::Y)
+            .unwrap();
         assert!(lit.color.r > 0.0, "{x}");
         assert_eq!(under.color, lit.color, "floor at x = {x}");
         assert_eq!(under.counters.shadow, 1);
@@ -1147,27 +1154,6 @@ fn failed_samples_are_counted_one_each() {
 // with no query at all.
 #[test]
 fn a_shadow_ray_ends_at_its_light_and_a_light_at_the_offset_origin_needs_no_query() {
-    use hall::shapes::Plane;
-    let plane = |y: f32, ny: f32| {
-        Shape::Plane(Plane {
-            point: Vec3::new(0.0, y, 0.0),
-            normal: Vec3::new(0.0, ny, 0.0),
-            surface: Surface::Uniform(0),
-            extent: f32::INFINITY,
-        })
-    };
-    let room = |shelf: bool, lamp_y: f32| ListScene {
-        solids: Vec::new(),
-        shapes: if shelf {
-            vec![plane(0.0, 1.0), plane(1.5, -1.0)]
-        } else {
-            vec![plane(0.0, 1.0)]
-        },
-        materials: Materials::new(vec![Material::matte(Rgb::splat(0.8))]).unwrap(),
-        lights: Lights::new(vec![Light::point(Vec3::new(0.0, lamp_y, 0.0), Rgb::WHITE)]).unwrap(),
-        ambient: Rgb::BLACK,
-        sky: Sky::uniform(Rgb::BLACK),
-    };
     let tracer = Tracer::new(Settings {
         offset: Offset::Fixed(0.5),
         ..Settings::default()
@@ -1176,14 +1162,20 @@ fn a_shadow_ray_ends_at_its_light_and_a_light_at_the_offset_origin_needs_no_quer
     let from = Vec3::new(0.0, 0.4, 0.0);
     // The lamp at height 1, the offset origin at 0.5: the shadow ray is 0.5 long (less ε), the
     // shelf 1.0 away.
-    let open = tracer.trace(&room(false, 1.0), from, -Vec3::Y).unwrap();
-    let shelved = tracer.trace(&room(true, 1.0), from, -Vec3::Y).unwrap();
+    let open = tracer
+        .trace(&matte_room(None, 1.0), from, -Vec3::Y)
+        .unwrap();
+    let shelved = tracer
+        .trace(&matte_room(Some(1.5), 1.0), from, -Vec3::Y)
+        .unwrap();
     assert!(open.color.r > 0.0);
     assert_eq!(shelved.color, open.color);
     assert_eq!(shelved.counters.shadow, 1);
     // The lamp at the offset origin itself: nothing lies between, no shadow ray is cast, and
     // the floor is lit (the shelf is above it).
-    let at_origin = tracer.trace(&room(true, 0.5), from, -Vec3::Y).unwrap();
+    let at_origin = tracer
+        .trace(&matte_room(Some(1.5), 0.5), from, -Vec3::Y)
+        .unwrap();
     assert!(at_origin.color.r > 0.0);
     assert_eq!(at_origin.counters.shadow, 0);
 }
