@@ -111,8 +111,37 @@ pub fn offset_ray_origin(p: Vec3, n: Vec3) -> Vec3 {
 #[must_use]
 pub fn offset_by_error_bound(p: Vec3, n: Vec3, error: f32) -> Vec3 {
     let d = 2.0 * error * n.abs().element_sum();
-    let q = p + d * n;
-    Vec3::new(away(q.x, n.x), away(q.y, n.y), away(q.z, n.z))
+    away3(p + d * n, n)
+}
+
+/// [`away`] for each component of `q`, by the components of `n`, in one branch-free pass
+/// over the three (which the compiler turns into vector instructions) when every component of
+/// `q` is finite and non-zero, as a secondary ray's origin almost always is: the same bits as
+/// [`away`]'s.
+#[inline]
+fn away3(q: Vec3, n: Vec3) -> Vec3 {
+    let (qs, ns) = ([q.x, q.y, q.z, 1.0], [n.x, n.y, n.z, 0.0]);
+    let mut out = [0u32; 4];
+    let mut usual = true;
+    for i in 0..4 {
+        // Finite and non-zero: 0 < |q| ≤ MAX (NaN fails both).
+        usual &= (qs[i].abs() > 0.0) & (qs[i].abs() <= f32::MAX);
+        let (qb, nb) = (qs[i].to_bits() as i32, ns[i].to_bits() as i32);
+        // +1 on the bits where q and n have the same sign (the magnitude grows), −1 where they
+        // differ; 0 where n is ±0 or NaN (|n| > 0 fails).
+        let step = ((qb ^ nb) >> 31) | 1;
+        let moves = -i32::from(ns[i].abs() > 0.0);
+        out[i] = qb.wrapping_add(step & moves) as u32;
+    }
+    if usual {
+        Vec3::new(
+            f32::from_bits(out[0]),
+            f32::from_bits(out[1]),
+            f32::from_bits(out[2]),
+        )
+    } else {
+        Vec3::new(away(q.x, n.x), away(q.y, n.y), away(q.z, n.z))
+    }
 }
 
 /// `q` moved one ulp toward the side of `n` (`next_up` for n > 0, `next_down` for n < 0,
@@ -189,6 +218,43 @@ mod tests {
             offset_ray_origin(p, n),
             "the two methods differ here"
         );
+    }
+
+    #[test]
+    fn away3_is_away_per_component_bit_for_bit() {
+        // Components finite and non-zero (the one-pass path) and not (the per-component path),
+        // with normals of both signs, zero, negative zero and NaN.
+        let qs = [
+            1.0f32,
+            -3.5e-3,
+            7.0e12,
+            -f32::MAX,
+            f32::from_bits(1),
+            -f32::from_bits(1),
+            f32::MIN_POSITIVE,
+            0.0,
+            -0.0,
+            f32::INFINITY,
+            f32::NAN,
+        ];
+        let ns = [0.6f32, -0.8, 0.0, -0.0, f32::NAN, 1.0, -1.0];
+        for &a in &qs {
+            for &b in &qs[..7] {
+                for &na in &ns {
+                    for &nb in &ns {
+                        let (q, n) = (Vec3::new(a, b, -a), Vec3::new(na, nb, -na));
+                        let got = away3(q, n).to_array();
+                        let want = [away(q.x, n.x), away(q.y, n.y), away(q.z, n.z)];
+                        for (g, w) in got.iter().zip(want) {
+                            assert!(
+                                g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()),
+                                "away3({q}, {n}) = {got:?}, want {want:?}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 
     #[test]
