@@ -707,9 +707,12 @@ impl<Sh: Shader> Tracer<Sh> {
             },
         };
         let (Some(hit), Some(material)) = (&answer, material) else {
-            let l = self
-                .background(ctx, ray.direction, node, acc)
-                .filtered(node.segment_attenuation(f32::INFINITY));
+            let b = self.background(ctx, ray.direction, node, acc);
+            let l = if node.media.top.clear && node.extra.is_none() {
+                b
+            } else {
+                b.filtered(node.segment_attenuation(f32::INFINITY))
+            };
             acc.add_leaf(node.kind, node.branch, node.weight.mul_nn(l));
             if R::ENABLED {
                 rec.update(id, |n| {
