@@ -158,7 +158,8 @@ enum Lobes {
 #[derive(Clone)]
 struct Config {
     name: String,
-    /// Which factor it varies: default, fresnel, power, depth, epsilon, offset, preset, model.
+    /// Which factor it varies: default, fresnel, power, depth, epsilon, offset, shadow, preset,
+    /// model.
     group: &'static str,
     settings: Settings,
     power: PowerMethod,
@@ -232,6 +233,16 @@ fn chart_configs(quick: bool) -> Vec<Config> {
         ("offset=fixed:1e-2", Offset::Fixed(1e-2)),
     ] {
         v.push(Config::vary("offset", n, |c| c.settings.offset = o));
+    }
+    // ε on shadow rays too (Settings::cut_shadow_rays), at the default ε and at a finer one.
+    for (n, e) in [
+        ("cut-shadow-rays", 1.0 / 1024.0),
+        ("cut-shadow-rays,eps=1/4096", 1.0 / 4096.0),
+    ] {
+        v.push(Config::vary("shadow", n, |c| {
+            c.settings.cut_shadow_rays = true;
+            c.settings.epsilon = e;
+        }));
     }
     // Presets: from everything exact to everything approximated.
     v.push(Config::vary("preset", "preset:exact", |c| {
@@ -562,8 +573,9 @@ fn fmt_e(x: f64) -> String {
     }
 }
 
-const GROUP_COLORS: [(&str, RGBColor); 8] = [
+const GROUP_COLORS: [(&str, RGBColor); 9] = [
     ("default", RGBColor(0, 0, 0)),
+    ("shadow", RGBColor(23, 190, 207)),
     ("fresnel", RGBColor(214, 39, 40)),
     ("power", RGBColor(255, 127, 14)),
     ("depth", RGBColor(31, 119, 180)),

@@ -842,6 +842,10 @@ typedef struct hall_settings {
   // Added in hall.h 0.4 within ABI 1: a host built against an older header passes the older
   // `size`, `HALL_SETTINGS_SIZE_0_3`, and gets the default.
   uint32_t bands;
+  // 1: ε cuts shadow rays too (a light whose branch weight at a hit is below epsilon gets
+  // no shadow ray and adds nothing there; counted in `hall_counters.cut_by_epsilon`); 0, the
+  // default: every light that contributes gets its shadow ray. Other values are invalid.
+  uint32_t cut_shadow_rays;
 } hall_settings;
 
 // What a trace did.
@@ -1191,8 +1195,8 @@ struct hall_settings_0_3 hall_settings_default(void);
 // Writes the default settings into the first `size` bytes of `*out` and sets `out->size` to
 // `size`: `size` is `sizeof(hall_settings)` (every field: depth 12, ε = 1/1024, robust
 // offsets, fixed distance 1e-4 if selected, black at the bottom, the Hall shader, air outside,
-// a ray budget of 65,536, 12 wavelength bands) or an older header's `sizeof` (only its fields
-// are written). Call it as `hall_settings_init(&s, sizeof s)`.
+// a ray budget of 65,536, 12 wavelength bands, no ε cut of shadow rays) or an older header's
+// `sizeof` (only its fields are written). Call it as `hall_settings_init(&s, sizeof s)`.
 //
 // Returns `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT` (NULL `out`) or
 // `HALL_STATUS_INVALID_ARGUMENT` (a misaligned `out`, or a `size` this library does not

@@ -74,6 +74,16 @@ pub struct Settings {
     /// against 64 bands. A scene without a dispersive material traces the same tree, bit for
     /// bit, whatever this is.
     pub bands: u32,
+    /// Whether ε cuts shadow rays as it cuts reflected and transmitted branches: with `true`, a
+    /// light whose branch weight at a hit is below [`epsilon`](Self::epsilon) gets no shadow ray
+    /// and adds nothing there. The weight is max_c(w_c · c_c) / max_c(I_c), for the hit's path
+    /// weight `w`, the light's unshadowed color `c` there (what the shader returns before the
+    /// shadow ray) and its intensity `I`: what the light could add, at most that weight times
+    /// its largest channel. Cut lights count in [`Counters::cut_by_epsilon`] and their weights
+    /// in [`Counters::cut_weight`]. `false` (the default) casts a shadow ray for every light
+    /// that contributes anything, so the default renders keep their measured error; `true`
+    /// trades error for fewer shadow rays: docs/tradeoff.md, rows `cut-shadow-rays`.
+    pub cut_shadow_rays: bool,
 }
 
 /// The default [`Settings::bands`]: 12 wavelength bands, the fewest whose mean error against 64
@@ -85,7 +95,8 @@ pub const DEFAULT_RAY_BUDGET: u32 = 1 << 16;
 
 impl Default for Settings {
     /// Depth 12, ε = 1/1024, robust offsets, black at the bottom, air outside, a budget of
-    /// [`DEFAULT_RAY_BUDGET`] rays per primary ray, [`DEFAULT_BANDS`] wavelength bands.
+    /// [`DEFAULT_RAY_BUDGET`] rays per primary ray, [`DEFAULT_BANDS`] wavelength bands, a
+    /// shadow ray for every light that contributes.
     fn default() -> Self {
         Self {
             max_depth: 12,
@@ -95,6 +106,7 @@ impl Default for Settings {
             outside: Medium::AIR,
             ray_budget: DEFAULT_RAY_BUDGET,
             bands: DEFAULT_BANDS,
+            cut_shadow_rays: false,
         }
     }
 }
@@ -146,7 +158,8 @@ pub struct Counters {
     pub nodes: u64,
     /// The deepest level of any ray cast (the primary ray is 0).
     pub deepest: u32,
-    /// Branches not traced because their weight was below ε.
+    /// Branches not traced because their weight was below ε (with
+    /// [`Settings::cut_shadow_rays`], lights given no shadow ray for it too).
     pub cut_by_epsilon: u64,
     /// Branches not traced because of the depth limit.
     pub cut_by_depth: u64,

@@ -754,7 +754,7 @@ impl<Sh: Shader> Tracer<Sh> {
         let f = self.frame(hit, m, node);
         let mut origins = Origins::new(self.settings.offset);
         let mut local = Terms::default();
-        let lc = self.direct_light(ctx, m, &f, node, &mut origins, &mut local, acc);
+        let lc = self.direct_light(ctx, m, &f, node, w, &mut origins, &mut local, acc);
         let lcw = lc.mul_nn(w);
         acc.color = acc.color.add_nn(lcw);
         if B::ON {
@@ -816,6 +816,7 @@ impl<Sh: Shader> Tracer<Sh> {
         m: &Material,
         f: &Frame,
         node: &Node,
+        w: Rgb,
         origins: &mut Origins,
         terms: &mut Terms,
         acc: &mut Acc<B>,
@@ -831,6 +832,8 @@ impl<Sh: Shader> Tracer<Sh> {
         if !(lit_front || lit_back) {
             return color;
         }
+        // Whether ε cuts lights here ([`Settings::cut_shadow_rays`]), read once.
+        let cut = self.settings.cut_shadow_rays;
         if self.shader.diffuse_only(m) {
             // Lights on the viewer's side only, each with the diffuse term alone: a loop with
             // no highlight code in it (and so nothing but the shadow query called from it).
@@ -840,7 +843,7 @@ impl<Sh: Shader> Tracer<Sh> {
                     continue;
                 }
                 let c = self.shader.diffuse_light_color(m, g, &s);
-                if c.is_black() {
+                if c.is_black() || (cut && self.light_below_epsilon(w, c, &s, acc)) {
                     continue;
                 }
                 let Some(vis) = self.shadow(ctx, f, node, origins, &s, acc) else {
@@ -885,7 +888,7 @@ impl<Sh: Shader> Tracer<Sh> {
             } else {
                 self.shader.light_color(m, g, &s)
             };
-            if sum.is_black() {
+            if sum.is_black() || (cut && self.light_below_epsilon(w, sum, &s, acc)) {
                 continue;
             }
             let Some(vis) = self.shadow(ctx, f, node, origins, &s, acc) else {
@@ -899,6 +902,28 @@ impl<Sh: Shader> Tracer<Sh> {
             }
         }
         color
+    }
+
+    /// For [`Settings::cut_shadow_rays`]: whether the light of sample `s`, whose unshadowed
+    /// color at this hit is `c` (not black) and the hit's path weight `w`, is a branch below ε:
+    /// its weight max_c(w·c) / max_c(I) is, and it is counted as a cut branch.
+    #[inline(always)]
+    fn light_below_epsilon<B: Breakdown>(
+        &self,
+        w: Rgb,
+        c: Rgb,
+        s: &LightSample,
+        acc: &mut Acc<B>,
+    ) -> bool {
+        // I is not black where c is not (the shader's colors are linear in I); the quotient
+        // of two finite non-negative numbers, it is finite or +∞ (then not below ε).
+        let weight = w.mul_nn(c).max_channel() / s.intensity.max_channel();
+        if weight < self.settings.epsilon {
+            acc.counters.cut_by_epsilon += 1;
+            acc.counters.cut_weight += f64::from(weight);
+            return true;
+        }
+        false
     }
 
     /// The transmittance toward the light of sample `s` from the hit of frame `f`, or `None`

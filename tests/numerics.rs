@@ -433,6 +433,7 @@ fn c_settings(s: &Settings, shader: u32) -> hall_settings {
         outside_attenuation: (&s.outside.attenuation).into(),
         ray_budget: s.ray_budget,
         bands: s.bands,
+        cut_shadow_rays: u32::from(s.cut_shadow_rays),
     }
 }
 
@@ -2086,8 +2087,9 @@ fn settings() -> impl Strategy<Value = Settings> {
             3 => Just(Medium::AIR),
             1 => (index(), attenuation()).prop_map(|(ior, attenuation)| Medium { ior, attenuation }),
         ],
+        any::<bool>(),
     )
-        .prop_map(|(max_depth, epsilon, offset, bottom, outside)| Settings {
+        .prop_map(|(max_depth, epsilon, offset, bottom, outside, cut_shadow_rays)| Settings {
             max_depth,
             epsilon,
             offset,
@@ -2095,6 +2097,7 @@ fn settings() -> impl Strategy<Value = Settings> {
             outside,
             ray_budget: 4096,
             bands: hall::settings::DEFAULT_BANDS,
+            cut_shadow_rays,
         })
 }
 

@@ -346,6 +346,98 @@ fn epsilon_cut_tree_is_smaller_and_within_the_derived_bound() {
     assert!(nodes_cut < nodes_full);
 }
 
+/// With `cut_shadow_rays`, ε cuts lights as it cuts branches: the reflected and transmitted
+/// tree stays as it is, every shadow ray saved is a counted cut, and the light lost is at most
+/// the cut lights' summed weight times the brightest light (each cut light could add at most
+/// its weight times its intensity). And the setting is the default tree when nothing is cut.
+#[test]
+fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
+    for (name, (scene, cam)) in [
+        ("default", shapes::default_scene(1.0)),
+        ("glass", shapes::glass_scene(1.0)),
+    ] {
+        let full = Tracer::new(Settings::default()).unwrap();
+        let cut = Tracer::new(Settings {
+            cut_shadow_rays: true,
+            ..Settings::default()
+        })
+        .unwrap();
+        // The example scenes' lights have no falloff: what reaches a hit is the intensity.
+        let i_max = scene
+            .lights
+            .as_slice()
+            .iter()
+            .map(|l| l.intensity().max_channel())
+            .fold(0.0f32, f32::max);
+        let (mut saved, mut lights_cut, mut worst) = (0u64, 0u64, 0f32);
+        for y in (0..H).step_by(2) {
+            for x in (0..W).step_by(2) {
+                let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
+                let a = full.trace(&scene, o, d).unwrap();
+                let b = cut.trace(&scene, o, d).unwrap();
+                let (ca, cb) = (a.counters, b.counters);
+                let tree = |c: &hall::Counters| {
+                    (
+                        c.primary,
+                        c.reflection,
+                        c.transmission,
+                        c.nodes,
+                        c.cut_by_depth,
+                    )
+                };
+                assert_eq!(tree(&ca), tree(&cb), "{name} ({x},{y}): the tree moved");
+                assert!(cb.shadow <= ca.shadow);
+                let cuts = cb.cut_by_epsilon - ca.cut_by_epsilon;
+                assert!(
+                    ca.shadow - cb.shadow <= cuts,
+                    "{name} ({x},{y}): an uncounted cut"
+                );
+                saved += ca.shadow - cb.shadow;
+                lights_cut += cuts;
+                let bound = (cb.cut_weight - ca.cut_weight) as f32 * i_max;
+                for (fa, fb) in a.color.to_array().into_iter().zip(b.color.to_array()) {
+                    let lost = fa - fb;
+                    // Cutting only removes light; the rest is summed in another order.
+                    assert!(
+                        lost >= -1e-6 * fa.max(1.0) && lost <= bound + 1e-6 * fa.max(1.0),
+                        "{name} ({x},{y}): lost {lost}, bound {bound}"
+                    );
+                    if lost > 1e-5 {
+                        worst = worst.max(lost / bound);
+                    }
+                }
+            }
+        }
+        println!(
+            "{name}: {saved} shadow rays saved, {lights_cut} lights cut, worst lost/bound {worst:.3}"
+        );
+        assert!(saved > 0, "{name}: the setting cut nothing");
+    }
+    // With ε = 0 nothing is below ε: the same trace, bit for bit.
+    let (scene, cam) = shapes::glass_scene(1.0);
+    let zero = Settings {
+        epsilon: 0.0,
+        ..Settings::default()
+    };
+    let a = Tracer::new(zero).unwrap();
+    let b = Tracer::new(Settings {
+        cut_shadow_rays: true,
+        ..zero
+    })
+    .unwrap();
+    for y in (0..H).step_by(9) {
+        for x in (0..W).step_by(9) {
+            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
+            let (ta, tb) = (
+                a.trace(&scene, o, d).unwrap(),
+                b.trace(&scene, o, d).unwrap(),
+            );
+            assert_eq!(bits(ta.color), bits(tb.color));
+            assert_eq!(ta.counters, tb.counters);
+        }
+    }
+}
+
 #[test]
 fn work_follows_need() {
     let (mut scene, cam) = shapes::default_scene(1.0);

@@ -27,7 +27,7 @@ static_assert(sizeof(hall_material) == 156, "hall_material");
 static_assert(sizeof(hall_light) == 32, "hall_light");
 static_assert(sizeof(hall_ray) == 40, "hall_ray");
 static_assert(sizeof(hall_hit) == 80, "hall_hit");
-static_assert(sizeof(hall_settings) == 56, "hall_settings");
+static_assert(sizeof(hall_settings) == 60, "hall_settings");
 static_assert(sizeof(hall_error) == 24, "hall_error");
 static_assert(alignof(hall_error) == 8, "hall_error alignment");
 static_assert(sizeof(hall_counters) == 80, "hall_counters");
@@ -400,7 +400,7 @@ void settings_and_tracers() {
     hall_settings settings;
     CHECK(hall_settings_init(&settings, sizeof settings) == HALL_STATUS_OK);
     CHECK(settings.size == sizeof(hall_settings));
-    CHECK(settings.bands == 12);
+    CHECK(settings.bands == 12 && settings.cut_shadow_rays == 0);
     // The older layout, for hosts built against hall.h 0.3, still traces.
     hall_settings_0_3 old = hall_settings_default();
     CHECK(old.size == HALL_SETTINGS_SIZE_0_3 && old.max_depth == settings.max_depth);

@@ -81,6 +81,10 @@ pub struct hall_settings {
     /// Added in hall.h 0.4 within ABI 1: a host built against an older header passes the older
     /// `size`, `HALL_SETTINGS_SIZE_0_3`, and gets the default.
     pub bands: u32,
+    /// 1: ε cuts shadow rays too (a light whose branch weight at a hit is below epsilon gets
+    /// no shadow ray and adds nothing there; counted in `hall_counters.cut_by_epsilon`); 0, the
+    /// default: every light that contributes gets its shadow ray. Other values are invalid.
+    pub cut_shadow_rays: u32,
 }
 
 /// `sizeof(hall_settings)` of headers before 0.4 (no `bands`), still accepted.
@@ -236,8 +240,8 @@ pub extern "C" fn hall_settings_default() -> hall_settings_0_3 {
 /// Writes the default settings into the first `size` bytes of `*out` and sets `out->size` to
 /// `size`: `size` is `sizeof(hall_settings)` (every field: depth 12, ε = 1/1024, robust
 /// offsets, fixed distance 1e-4 if selected, black at the bottom, the Hall shader, air outside,
-/// a ray budget of 65,536, 12 wavelength bands) or an older header's `sizeof` (only its fields
-/// are written). Call it as `hall_settings_init(&s, sizeof s)`.
+/// a ray budget of 65,536, 12 wavelength bands, no ε cut of shadow rays) or an older header's
+/// `sizeof` (only its fields are written). Call it as `hall_settings_init(&s, sizeof s)`.
 ///
 /// Returns `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT` (NULL `out`) or
 /// `HALL_STATUS_INVALID_ARGUMENT` (a misaligned `out`, or a `size` this library does not
@@ -290,6 +294,7 @@ fn defaults() -> hall_settings {
         outside_attenuation: hall_attenuation::default(),
         ray_budget: s.ray_budget,
         bands: s.bands,
+        cut_shadow_rays: u32::from(s.cut_shadow_rays),
     }
 }
 
@@ -325,6 +330,11 @@ fn settings_from(s: &hall_settings) -> Result<(Settings, hall_shader), Fail> {
         },
         ray_budget: s.ray_budget,
         bands: s.bands,
+        cut_shadow_rays: match s.cut_shadow_rays {
+            0 => false,
+            1 => true,
+            _ => return Err(value),
+        },
     };
     settings.validate()?;
     Ok((settings, shader))
@@ -690,7 +700,7 @@ pub unsafe extern "C" fn hall_trace_colors(
 
 /// The layouts C sees (tests/c/bad_input.c and examples/c/host.cpp assert the same numbers).
 const _: () = {
-    assert!(size_of::<hall_settings>() == 56 && HALL_SETTINGS_SIZE_0_3 == 52);
+    assert!(size_of::<hall_settings>() == 60 && HALL_SETTINGS_SIZE_0_3 == 52);
     assert!(size_of::<hall_settings_0_3>() == HALL_SETTINGS_SIZE_0_3);
     assert!(size_of::<super::hall_error>() == 24 && align_of::<super::hall_error>() == 8);
     assert!(size_of::<hall_counters>() == 80 && align_of::<hall_counters>() == 8);

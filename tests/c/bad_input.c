@@ -39,7 +39,7 @@ STATIC_ASSERT(sizeof(hall_material) == 156, material);
 STATIC_ASSERT(sizeof(hall_light) == 32, light);
 STATIC_ASSERT(sizeof(hall_ray) == 40, ray);
 STATIC_ASSERT(sizeof(hall_hit) == 80, hit);
-STATIC_ASSERT(sizeof(hall_settings) == 56, settings);
+STATIC_ASSERT(sizeof(hall_settings) == 60, settings);
 STATIC_ASSERT(HALL_SETTINGS_SIZE_0_3 == 52, settings_0_3);
 STATIC_ASSERT(sizeof(hall_dispersion) == 36, dispersion);
 STATIC_ASSERT(offsetof(hall_settings, size) == 0, settings_size_first);
@@ -1439,6 +1439,12 @@ static void tracers(void) {
                      HALL_DETAIL_SETTINGS_VALUE);
     st = def;
     st.outside_attenuation.kind = 3;
+    EXPECT_UNTOUCHED(t, err, hall_tracer_new(&st, &t, &err), HALL_STATUS_INVALID_ARGUMENT,
+                     HALL_DETAIL_SETTINGS_VALUE);
+    /* cut_shadow_rays is 0 or 1. */
+    CHECK(def.cut_shadow_rays == 0);
+    st = def;
+    st.cut_shadow_rays = 2;
     EXPECT_UNTOUCHED(t, err, hall_tracer_new(&st, &t, &err), HALL_STATUS_INVALID_ARGUMENT,
                      HALL_DETAIL_SETTINGS_VALUE);
 
