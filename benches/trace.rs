@@ -1,6 +1,6 @@
 //! Whole ray trees: per pixel on the default, the glass-heavy and the diffuse-only scene (f32
-//! configurations, with and without the six-term breakdowns, and the f64 reference), and the
-//! default render (color only) on 1 and 2 threads.
+//! configurations, with and without the six-term breakdowns, with ε cutting shadow rays, and the
+//! f64 reference), and the default render (color only) on 1 and 2 threads.
 //!
 //! `cargo bench -p hall-tools --bench trace` (the benches belong to the `tools` package);
 //! `cargo test -p hall-tools --benches` runs each once as a smoke test.
@@ -61,19 +61,29 @@ fn per_pixel(c: &mut Criterion) {
                 b.iter(|| trace_set(&t, black_box(&scene), &cam, &px))
             });
         }
-        // The same trees for their color alone (no six-term breakdowns), beside `default`.
-        let t = Tracer::new(Settings::default()).unwrap();
-        g.bench_function(format!("{scene_name}/default_color_only"), |b| {
-            b.iter(|| {
-                px.iter()
-                    .map(|&p| {
-                        shapes::render_pixel_color(&t, black_box(&scene), &cam, p, (W, H), 1)
-                            .counters
-                            .nodes
-                    })
-                    .sum::<u64>()
+        // The same trees for their color alone (no six-term breakdowns), beside `default`; and
+        // with ε cutting shadow rays too.
+        for (name, cut_shadow_rays) in [
+            ("default_color_only", false),
+            ("cut_shadow_rays_color_only", true),
+        ] {
+            let t = Tracer::new(Settings {
+                cut_shadow_rays,
+                ..Settings::default()
             })
-        });
+            .unwrap();
+            g.bench_function(format!("{scene_name}/{name}"), |b| {
+                b.iter(|| {
+                    px.iter()
+                        .map(|&p| {
+                            shapes::render_pixel_color(&t, black_box(&scene), &cam, p, (W, H), 1)
+                                .counters
+                                .nodes
+                        })
+                        .sum::<u64>()
+                })
+            });
+        }
         let mut r = Reference::new(&scene, &cam);
         // Depth 12 keeps the exponential glass tree benchable; the tradeoff uses 16.
         r.max_depth = 12;

@@ -1578,8 +1578,14 @@ fn run(a: &Args) -> DrawResult {
         refs.push((*name, rt));
         ref_rows.push((*name, rt, rmin, rmax, reference.counters));
         let mut default_img = None;
-        for c in &configs {
+        for (i, c) in configs.iter().enumerate() {
             let s = prepare(scene, c);
+            if i == 0 {
+                // The first configuration after the f64 reference timed 25–45 % slow on the
+                // default scene, warm-up run or not (an identical tree at depth 32 timed 0.69×
+                // of it): its first timed pass is discarded.
+                timed(a.runs, || render_f32(c, &s, cam, size, spp));
+            }
             let (img, t, tmin, tmax) = timed(a.runs, || render_f32(c, &s, cam, size, spp));
             let (mae, p999) = errors(&img, &reference);
             done += 1;
