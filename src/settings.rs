@@ -52,7 +52,8 @@ pub struct Settings {
     /// Clamped to [`MAX_DEPTH_CAP`].
     pub max_depth: u32,
     /// A branch is traced only if its weight is above zero and at least `epsilon`. 0 traces
-    /// every branch with a non-zero weight.
+    /// every branch with a non-zero weight. With [`cut_shadow_rays`](Self::cut_shadow_rays)
+    /// it applies to the lights' shadow rays as well.
     pub epsilon: f32,
     /// How secondary rays start off a surface.
     pub offset: Offset,
