@@ -352,14 +352,22 @@ fn epsilon_cut_tree_is_smaller_and_within_the_derived_bound() {
 /// its weight times its intensity). And the setting is the default tree when nothing is cut.
 #[test]
 fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
-    for (name, (scene, cam)) in [
-        ("default", shapes::default_scene(1.0)),
-        ("glass", shapes::glass_scene(1.0)),
+    // The default and glass scenes at the default ε (the general light loop's cuts: the glass
+    // scene's sharp highlights make most of its shadow rays), and the matte scene at a coarse
+    // ε (the diffuse-only loop's: at ε = 1/1024 a lamp on a matte wall is never that dim).
+    for (name, (scene, cam), epsilon, min_saved) in [
+        ("default", shapes::default_scene(1.0), 1.0 / 1024.0, 0.1),
+        ("glass", shapes::glass_scene(1.0), 1.0 / 1024.0, 0.5),
+        ("diffuse", shapes::diffuse_scene(1.0), 0.25, 0.05),
     ] {
-        let full = Tracer::new(Settings::default()).unwrap();
+        let base = Settings {
+            epsilon,
+            ..Settings::default()
+        };
+        let full = Tracer::new(base).unwrap();
         let cut = Tracer::new(Settings {
             cut_shadow_rays: true,
-            ..Settings::default()
+            ..base
         })
         .unwrap();
         // The example scenes' lights have no falloff: what reaches a hit is the intensity.
@@ -369,7 +377,7 @@ fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
             .iter()
             .map(|l| l.intensity().max_channel())
             .fold(0.0f32, f32::max);
-        let (mut saved, mut lights_cut, mut worst) = (0u64, 0u64, 0f32);
+        let (mut saved, mut lights_cut, mut shadow, mut worst) = (0u64, 0u64, 0u64, 0f32);
         for y in (0..H).step_by(2) {
             for x in (0..W).step_by(2) {
                 let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
@@ -393,6 +401,7 @@ fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
                     "{name} ({x},{y}): an uncounted cut"
                 );
                 saved += ca.shadow - cb.shadow;
+                shadow += ca.shadow;
                 lights_cut += cuts;
                 let bound = (cb.cut_weight - ca.cut_weight) as f32 * i_max;
                 for (fa, fb) in a.color.to_array().into_iter().zip(b.color.to_array()) {
@@ -409,9 +418,12 @@ fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
             }
         }
         println!(
-            "{name}: {saved} shadow rays saved, {lights_cut} lights cut, worst lost/bound {worst:.3}"
+            "{name}: {saved} of {shadow} shadow rays saved, {lights_cut} lights cut, worst lost/bound {worst:.3}"
         );
-        assert!(saved > 0, "{name}: the setting cut nothing");
+        assert!(
+            saved as f64 >= min_saved * shadow as f64,
+            "{name}: {saved} of {shadow} shadow rays saved"
+        );
     }
     // With ε = 0 nothing is below ε: the same trace, bit for bit.
     let (scene, cam) = shapes::glass_scene(1.0);
