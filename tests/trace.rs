@@ -450,6 +450,55 @@ fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
     }
 }
 
+/// The cut weighs a light by the path that reaches the hit, not by the light alone: a lamp low
+/// over a matte floor (N·L ≈ 0.24) is cut where the floor is seen through a weak mirror (path
+/// weight 0.1: the light's weight 0.024 is below ε = 0.05, the branch's 0.1 is not), and not
+/// where the floor is seen directly (weight 0.24).
+#[test]
+fn cut_shadow_rays_weigh_a_light_by_its_path() {
+    let weak_mirror = Material {
+        ksr: 0.1,
+        fsr: Fresnel::Constant(Rgb::WHITE),
+        // A highlight too sharp to reach the lamp: the mirror's own light is no question.
+        n: 1e6,
+        ..Material::mirror()
+    };
+    let scene = ListScene {
+        solids: Vec::new(),
+        shapes: vec![
+            Shape::Plane(Plane::infinite(Vec3::X, -Vec3::X, Surface::Uniform(0))),
+            Shape::Plane(Plane::infinite(Vec3::ZERO, Vec3::Y, Surface::Uniform(1))),
+        ],
+        materials: Materials::new(vec![weak_mirror, Material::matte(Rgb::WHITE)]).unwrap(),
+        lights: lights(vec![Light::point(Vec3::new(-8.0, 2.0, 0.0), Rgb::WHITE)]),
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::BLACK),
+    };
+    let settings = Settings {
+        epsilon: 0.05,
+        ..Settings::default()
+    };
+    let full = Tracer::new(settings).unwrap();
+    let cut = Tracer::new(Settings {
+        cut_shadow_rays: true,
+        ..settings
+    })
+    .unwrap();
+    // Through the mirror: it reflects (1, −0.25, 0) down onto the floor at the origin.
+    let (o, d) = (Vec3::new(0.0, 0.5, 0.0), Vec3::new(1.0, -0.25, 0.0));
+    let (a, b) = (full.trace(&scene, o, d).unwrap(), cut.trace(&scene, o, d).unwrap());
+    assert_eq!((a.counters.nodes, b.counters.nodes), (2, 2));
+    assert_eq!(a.counters.shadow, 1, "the floor's shadow ray, without the cut");
+    assert_eq!(b.counters.shadow, 0, "the floor's light, weight 0.1 × 0.24, is cut");
+    assert_eq!(b.counters.cut_by_epsilon, a.counters.cut_by_epsilon + 1);
+    assert!(a.color.max_channel() > 0.0 && b.color.is_black());
+    // Directly: the same floor point, the same light, weight 0.24: not cut.
+    let d = Vec3::new(0.0, -1.0, 0.0);
+    let (a, b) = (full.trace(&scene, o, d).unwrap(), cut.trace(&scene, o, d).unwrap());
+    assert_eq!((a.counters.shadow, b.counters.shadow), (1, 1));
+    assert_eq!(bits(a.color), bits(b.color));
+}
+
 #[test]
 fn work_follows_need() {
     let (mut scene, cam) = shapes::default_scene(1.0);
