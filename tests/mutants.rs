@@ -1179,3 +1179,72 @@ fn a_shadow_ray_ends_at_its_light_and_a_light_at_the_offset_origin_needs_no_quer
     assert!(at_origin.color.r > 0.0);
     assert_eq!(at_origin.counters.shadow, 0);
 }
+
+// src/tracer.rs `trace_node`, by hand on the miss path (issue 10, round 4): a miss takes the
+// background as it is when its segment is clear; with that test replaced by `true` the whole
+// suite passed, because no test let a ray escape through an attenuating medium. Hall's T^D
+// over an infinite segment is 0 for T < 1 (and Glassner's 1/(1 + aD) too): the sky seen
+// through fog, or in a mirror with a tinted coat (Tr, on the reflected segment), is black.
+#[test]
+fn a_ray_that_escapes_through_an_attenuating_medium_brings_back_no_sky() {
+    let sky = Rgb::new(0.2, 0.5, 1.0);
+    let empty = ListScene {
+        solids: Vec::new(),
+        shapes: Vec::new(),
+        materials: Materials::new(Vec::<Material>::new()).unwrap(),
+        lights: Lights::new(Vec::<Light>::new()).unwrap(),
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(sky),
+    };
+    let (o, d) = (Vec3::ZERO, Vec3::new(0.0, 0.6, 0.8));
+    let clear = Tracer::new(Settings::default()).unwrap();
+    assert_eq!(clear.trace(&empty, o, d).unwrap().color, sky);
+    for fog in [
+        Attenuation::Exponential(Rgb::splat(0.9)),
+        Attenuation::Glassner(Rgb::splat(0.1)),
+    ] {
+        let foggy = Tracer::new(Settings {
+            outside: hall::Medium {
+                attenuation: fog,
+                ..hall::Medium::AIR
+            },
+            ..Settings::default()
+        })
+        .unwrap();
+        let t = foggy.trace(&empty, o, d).unwrap();
+        assert_eq!(t.color, Rgb::BLACK, "{fog:?}");
+        assert_eq!(t.background, Rgb::BLACK, "{fog:?}");
+    }
+    // A mirror ball whose coat filters the reflected segment (Tr): the sky it mirrors is
+    // black; without the coat it is the sky times Fsr.
+    let ball = |tr: Attenuation| ListScene {
+        solids: Vec::new(),
+        shapes: vec![Shape::Sphere(Sphere {
+            center: Vec3::new(0.0, 0.0, 5.0),
+            radius: 1.0,
+            surface: Surface::Uniform(0),
+        })],
+        materials: Materials::new(vec![Material {
+            tr,
+            ..Material::mirror()
+        }])
+        .unwrap(),
+        lights: Lights::new(Vec::<Light>::new()).unwrap(),
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(sky),
+    };
+    let at = Vec3::new(0.1, 0.0, 1.0).normalize();
+    let bare = clear
+        .trace(&ball(Attenuation::None), Vec3::ZERO, at)
+        .unwrap();
+    assert!(bare.color.min_channel() > 0.0);
+    let coated = clear
+        .trace(
+            &ball(Attenuation::Exponential(Rgb::splat(0.5))),
+            Vec3::ZERO,
+            at,
+        )
+        .unwrap();
+    assert_eq!(coated.counters.reflection, 1);
+    assert_eq!(coated.color, Rgb::BLACK);
+}

@@ -486,15 +486,27 @@ fn cut_shadow_rays_weigh_a_light_by_its_path() {
     .unwrap();
     // Through the mirror: it reflects (1, −0.25, 0) down onto the floor at the origin.
     let (o, d) = (Vec3::new(0.0, 0.5, 0.0), Vec3::new(1.0, -0.25, 0.0));
-    let (a, b) = (full.trace(&scene, o, d).unwrap(), cut.trace(&scene, o, d).unwrap());
+    let (a, b) = (
+        full.trace(&scene, o, d).unwrap(),
+        cut.trace(&scene, o, d).unwrap(),
+    );
     assert_eq!((a.counters.nodes, b.counters.nodes), (2, 2));
-    assert_eq!(a.counters.shadow, 1, "the floor's shadow ray, without the cut");
-    assert_eq!(b.counters.shadow, 0, "the floor's light, weight 0.1 × 0.24, is cut");
+    assert_eq!(
+        a.counters.shadow, 1,
+        "the floor's shadow ray, without the cut"
+    );
+    assert_eq!(
+        b.counters.shadow, 0,
+        "the floor's light, weight 0.1 × 0.24, is cut"
+    );
     assert_eq!(b.counters.cut_by_epsilon, a.counters.cut_by_epsilon + 1);
     assert!(a.color.max_channel() > 0.0 && b.color.is_black());
     // Directly: the same floor point, the same light, weight 0.24: not cut.
     let d = Vec3::new(0.0, -1.0, 0.0);
-    let (a, b) = (full.trace(&scene, o, d).unwrap(), cut.trace(&scene, o, d).unwrap());
+    let (a, b) = (
+        full.trace(&scene, o, d).unwrap(),
+        cut.trace(&scene, o, d).unwrap(),
+    );
     assert_eq!((a.counters.shadow, b.counters.shadow), (1, 1));
     assert_eq!(bits(a.color), bits(b.color));
 }
