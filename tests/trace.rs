@@ -810,21 +810,23 @@ fn bits(c: Rgb) -> [u32; 3] {
 fn color_only_traces_are_the_full_traces_bit_for_bit() {
     // trace_color skips the six-term breakdowns, nothing else: same color and counters, in
     // every scene kind (mirrors and glass, nested dielectrics and TIR, diffuse only), with ε
-    // cuts, depth cuts and every bottom.
+    // cuts (of shadow rays too), depth cuts and every bottom.
     for (name, (scene, cam)) in [
         ("default", shapes::default_scene(1.0)),
         ("glass", shapes::glass_scene(1.0)),
         ("diffuse", shapes::diffuse_scene(1.0)),
     ] {
-        for (depth, eps, bottom) in [
-            (12, 1.0 / 1024.0, hall::Bottom::Black),
-            (3, 0.0, hall::Bottom::Background),
-            (32, 1.0 / 64.0, hall::Bottom::Ambient),
+        for (depth, eps, bottom, cut_shadow_rays) in [
+            (12, 1.0 / 1024.0, hall::Bottom::Black, false),
+            (3, 0.0, hall::Bottom::Background, false),
+            (32, 1.0 / 64.0, hall::Bottom::Ambient, false),
+            (12, 1.0 / 1024.0, hall::Bottom::Black, true),
         ] {
             let tracer = Tracer::new(Settings {
                 max_depth: depth,
                 epsilon: eps,
                 bottom,
+                cut_shadow_rays,
                 ..Settings::default()
             })
             .unwrap();
@@ -841,7 +843,23 @@ fn color_only_traces_are_the_full_traces_bit_for_bit() {
                         bits(color.color),
                         "{name} {depth} {eps} ({x}, {y})"
                     );
-                    assert_eq!(full.counters, color.counters, "{name} ({x}, {y})");
+                    // `cut_weight` is an f64 sum, per sample then per pixel in one and in
+                    // place in the other: with the many small weights of cut lights its last
+                    // bit can differ (it does at pixel (20, 12) of the default scene).
+                    let (a, b) = (full.counters.cut_weight, color.counters.cut_weight);
+                    assert!(
+                        (a - b).abs() <= 1e-12 * a.max(b),
+                        "{name} ({x}, {y}): {a} {b}"
+                    );
+                    let weightless = |c: hall::Counters| hall::Counters {
+                        cut_weight: 0.0,
+                        ..c
+                    };
+                    assert_eq!(
+                        weightless(full.counters),
+                        weightless(color.counters),
+                        "{name} ({x}, {y})"
+                    );
                     assert_eq!(full.failed, color.failed);
                     nodes += full.counters.nodes;
                 }
