@@ -834,34 +834,45 @@ fn color_only_traces_are_the_full_traces_bit_for_bit() {
             let mut nodes = 0;
             for y in 0..h {
                 for x in 0..w {
-                    let full = shapes::render_pixel(&tracer, &scene, &cam, (x, y), (w, h), 4);
-                    let color =
-                        shapes::render_pixel_color(&tracer, &scene, &cam, (x, y), (w, h), 4);
-                    // Bit for bit (== would let −0.0 pass for 0.0).
-                    assert_eq!(
-                        bits(full.color),
-                        bits(color.color),
-                        "{name} {depth} {eps} ({x}, {y})"
-                    );
-                    // `cut_weight` is an f64 sum, per sample then per pixel in one and in
-                    // place in the other: with the many small weights of cut lights its last
-                    // bit can differ (it does at pixel (20, 12) of the default scene).
-                    let (a, b) = (full.counters.cut_weight, color.counters.cut_weight);
-                    assert!(
-                        (a - b).abs() <= 1e-12 * a.max(b),
-                        "{name} ({x}, {y}): {a} {b}"
-                    );
-                    let weightless = |c: hall::Counters| hall::Counters {
-                        cut_weight: 0.0,
-                        ..c
-                    };
-                    assert_eq!(
-                        weightless(full.counters),
-                        weightless(color.counters),
-                        "{name} ({x}, {y})"
-                    );
-                    assert_eq!(full.failed, color.failed);
-                    nodes += full.counters.nodes;
+                    // Four samples (the grid's mean) and one (the color-only path returns the
+                    // trace's color as it is).
+                    for samples in [4, 1] {
+                        let full =
+                            shapes::render_pixel(&tracer, &scene, &cam, (x, y), (w, h), samples);
+                        let color = shapes::render_pixel_color(
+                            &tracer,
+                            &scene,
+                            &cam,
+                            (x, y),
+                            (w, h),
+                            samples,
+                        );
+                        // Bit for bit (== would let −0.0 pass for 0.0).
+                        assert_eq!(
+                            bits(full.color),
+                            bits(color.color),
+                            "{name} {depth} {eps} ({x}, {y})"
+                        );
+                        // `cut_weight` is an f64 sum, per sample then per pixel in one and in
+                        // place in the other: with the many small weights of cut lights its last
+                        // bit can differ (it does at pixel (20, 12) of the default scene).
+                        let (a, b) = (full.counters.cut_weight, color.counters.cut_weight);
+                        assert!(
+                            (a - b).abs() <= 1e-12 * a.max(b),
+                            "{name} ({x}, {y}): {a} {b}"
+                        );
+                        let weightless = |c: hall::Counters| hall::Counters {
+                            cut_weight: 0.0,
+                            ..c
+                        };
+                        assert_eq!(
+                            weightless(full.counters),
+                            weightless(color.counters),
+                            "{name} ({x}, {y})"
+                        );
+                        assert_eq!(full.failed, color.failed);
+                        nodes += full.counters.nodes;
+                    }
                 }
             }
             // The trees were real ones: deep for glass, one node per sample when diffuse.

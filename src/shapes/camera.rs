@@ -197,6 +197,15 @@ pub fn render_pixel_color_into<S: Scene + ?Sized, Sh: Shader>(
     samples: u32,
     counters: &mut Counters,
 ) -> (Rgb, u32) {
+    if grid_side(samples) == 1 {
+        // One sample: its color as it is, what the mean of one gives (0 + c·1 = c, bit for
+        // bit: a trace's color has no −0 channel, since its sums start at +0).
+        let (o, d) = camera.ray(pixel.0 as f32 + 0.5, pixel.1 as f32 + 0.5, size.0, size.1);
+        return match tracer.trace_color_into(scene, o, d, counters) {
+            Ok(c) => (c, 0),
+            Err(_) => (Rgb::BLACK, 1),
+        };
+    }
     let (mut color, mut failed) = (Rgb::BLACK, 0);
     for_each_sample(camera, pixel, size, samples, |o, d, inv| {
         match tracer.trace_color_into(scene, o, d, counters) {
