@@ -346,6 +346,15 @@ fn epsilon_cut_tree_is_smaller_and_within_the_derived_bound() {
     assert!(nodes_cut < nodes_full);
 }
 
+/// Tracers with `base` as it is and with `cut_shadow_rays` on.
+fn without_and_with_cut(base: Settings) -> (Tracer, Tracer) {
+    let cut = Settings {
+        cut_shadow_rays: true,
+        ..base
+    };
+    (Tracer::new(base).unwrap(), Tracer::new(cut).unwrap())
+}
+
 /// With `cut_shadow_rays`, ε cuts lights as it cuts branches: the reflected and transmitted
 /// tree stays as it is, every shadow ray saved is a counted cut, and the light lost is at most
 /// the cut lights' summed weight times the brightest light (each cut light could add at most
@@ -364,12 +373,7 @@ fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
             epsilon,
             ..Settings::default()
         };
-        let full = Tracer::new(base).unwrap();
-        let cut = Tracer::new(Settings {
-            cut_shadow_rays: true,
-            ..base
-        })
-        .unwrap();
+        let (full, cut) = without_and_with_cut(base);
         // The example scenes' lights have no falloff: what reaches a hit is the intensity.
         let i_max = scene
             .lights
@@ -431,12 +435,7 @@ fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
         epsilon: 0.0,
         ..Settings::default()
     };
-    let a = Tracer::new(zero).unwrap();
-    let b = Tracer::new(Settings {
-        cut_shadow_rays: true,
-        ..zero
-    })
-    .unwrap();
+    let (a, b) = without_and_with_cut(zero);
     for y in (0..H).step_by(9) {
         for x in (0..W).step_by(9) {
             let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
@@ -478,12 +477,7 @@ fn cut_shadow_rays_weigh_a_light_by_its_path() {
         epsilon: 0.05,
         ..Settings::default()
     };
-    let full = Tracer::new(settings).unwrap();
-    let cut = Tracer::new(Settings {
-        cut_shadow_rays: true,
-        ..settings
-    })
-    .unwrap();
+    let (full, cut) = without_and_with_cut(settings);
     // Through the mirror: it reflects (1, −0.25, 0) down onto the floor at the origin.
     let (o, d) = (Vec3::new(0.0, 0.5, 0.0), Vec3::new(1.0, -0.25, 0.0));
     let (a, b) = (
