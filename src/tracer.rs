@@ -708,7 +708,7 @@ impl<Sh: Shader> Tracer<Sh> {
         };
         let (Some(hit), Some(material)) = (&answer, material) else {
             let b = self.background(ctx, ray.direction, node, acc);
-            let l = if node.media.top.clear && node.extra.is_none() {
+            let l = if node.clear() {
                 b
             } else {
                 b.filtered(node.segment_attenuation(f32::INFINITY))
@@ -733,7 +733,7 @@ impl<Sh: Shader> Tracer<Sh> {
         }
 
         // Attenuation along the segment that ends here.
-        let w = if node.media.top.clear && node.extra.is_none() {
+        let w = if node.clear() {
             node.weight
         } else {
             node.weight.filtered(node.segment_attenuation(hit.t))
@@ -1300,6 +1300,13 @@ pub fn keep_on_viewer_side(n: Vec3, v: Vec3) -> Option<Vec3> {
 }
 
 impl Node<'_> {
+    /// Whether this ray's segment attenuates nothing at any distance (a clear medium and no
+    /// parent's Tr): then the tracer skips [`Node::segment_attenuation`] altogether.
+    #[inline]
+    fn clear(&self) -> bool {
+        self.media.top.clear && self.extra.is_none()
+    }
+
     /// The attenuation of this ray's segment over distance `d`: the medium it travels through,
     /// and the parent's Tr for a reflection off its outside.
     #[inline]

@@ -134,6 +134,12 @@ pub fn render_pixel<S: Scene + ?Sized, Sh: Shader>(
     out
 }
 
+/// The ray through the centre of `pixel` of an image of `size`: the one sample of a 1 × 1 grid.
+#[inline]
+fn centre_ray(camera: &Camera, (px, py): (u32, u32), (width, height): (u32, u32)) -> (Vec3, Vec3) {
+    camera.ray(px as f32 + 0.5, py as f32 + 0.5, width, height)
+}
+
 /// Calls `f(origin, direction, 1/n²)` for each sample of the pixel's n × n grid, in order.
 fn for_each_sample(
     camera: &Camera,
@@ -145,7 +151,7 @@ fn for_each_sample(
     let n = grid_side(samples);
     if n == 1 {
         // One sample: the pixel's centre, with weight 1 (what the grid gives, without it).
-        let (o, d) = camera.ray(px as f32 + 0.5, py as f32 + 0.5, width, height);
+        let (o, d) = centre_ray(camera, (px, py), (width, height));
         f(o, d, 1.0);
         return;
     }
@@ -200,7 +206,7 @@ pub fn render_pixel_color_into<S: Scene + ?Sized, Sh: Shader>(
     if grid_side(samples) == 1 {
         // One sample: its color as it is, what the mean of one gives (0 + c·1 = c, bit for
         // bit: a trace's color has no −0 channel, since its sums start at +0).
-        let (o, d) = camera.ray(pixel.0 as f32 + 0.5, pixel.1 as f32 + 0.5, size.0, size.1);
+        let (o, d) = centre_ray(camera, pixel, size);
         return match tracer.trace_color_into(scene, o, d, counters) {
             Ok(c) => (c, 0),
             Err(_) => (Rgb::BLACK, 1),
