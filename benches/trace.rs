@@ -61,14 +61,15 @@ fn per_pixel(c: &mut Criterion) {
                 b.iter(|| trace_set(&t, black_box(&scene), &cam, &px))
             });
         }
-        // The same trees for their color alone (no six-term breakdowns), beside `default`; and
-        // with ε cutting shadow rays too.
-        for (name, cut_shadow_rays) in [
-            ("default_color_only", false),
-            ("cut_shadow_rays_color_only", true),
+        // The same trees for their color alone (no six-term breakdowns), beside `default`; with
+        // a shadow ray for every light (light ε 0); and with ε cutting shadow rays too.
+        for (name, light_epsilon) in [
+            ("default_color_only", hall::settings::DEFAULT_LIGHT_EPSILON),
+            ("every_light_color_only", 0.0),
+            ("light_eps_eps_color_only", 1.0 / 1024.0),
         ] {
             let t = Tracer::new(Settings {
-                cut_shadow_rays,
+                light_epsilon,
                 ..Settings::default()
             })
             .unwrap();

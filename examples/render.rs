@@ -19,8 +19,9 @@ USAGE: cargo run --release --example render -- [FLAGS]
   --depth N          maximum tree depth, primary ray = 0 (default 12, capped at 32)
   --epsilon E        cut branches whose weight is below E (default 0.0009765625)
   --bands K          wavelength bands at a dispersive surface, 0 (RGB) to 64 (default 12)
-  --cut-shadow-rays  let E cut shadow rays too: no shadow ray for a light whose weight at a
-                     hit is below E (faster, less accurate; docs/tradeoff.md)
+  --light-epsilon L  no shadow ray for a light whose weight at a hit is below L (default
+                     2^-24 = 5.96e-8: below f32's resolution of the light; 0: every light;
+                     E: as E cuts branches, faster and less accurate, docs/tradeoff.md)
   --shader NAME      hall (default) or phong (Phong highlights in Whitted's tree)
   --offset NAME      robust (default) or fixed[:EPS] (EPS default 1e-4)
   --bottom NAME      what cut branches return: black (default), background or ambient
@@ -87,7 +88,9 @@ fn parse() -> Result<Args, String> {
             "--depth" => a.settings.max_depth = num(it.next(), "--depth")? as u32,
             "--epsilon" => a.settings.epsilon = num(it.next(), "--epsilon")? as f32,
             "--bands" => a.settings.bands = num(it.next(), "--bands")? as u32,
-            "--cut-shadow-rays" => a.settings.cut_shadow_rays = true,
+            "--light-epsilon" => {
+                a.settings.light_epsilon = num(it.next(), "--light-epsilon")? as f32;
+            }
             "--scale" => a.scale = num(it.next(), "--scale")? as f32,
             "--scene" => {
                 a.scene = it.next().ok_or("--scene needs a value")?;

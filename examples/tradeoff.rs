@@ -234,13 +234,16 @@ fn chart_configs(quick: bool) -> Vec<Config> {
     ] {
         v.push(Config::vary("offset", n, |c| c.settings.offset = o));
     }
-    // ε on shadow rays too (Settings::cut_shadow_rays), at the default ε and at a finer one.
-    for (n, e) in [
-        ("cut-shadow-rays", 1.0 / 1024.0),
-        ("cut-shadow-rays,eps=1/4096", 1.0 / 4096.0),
+    // The light ε (Settings::light_epsilon): 0 casts a shadow ray for every light that adds
+    // anything (hall before 0.4); ε itself cuts lights as it cuts branches, at the default ε
+    // and at a finer one.
+    for (n, light, e) in [
+        ("light-eps=0", 0.0, 1.0 / 1024.0),
+        ("light-eps=eps", 1.0 / 1024.0, 1.0 / 1024.0),
+        ("light-eps=eps,eps=1/4096", 1.0 / 4096.0, 1.0 / 4096.0),
     ] {
         v.push(Config::vary("shadow", n, |c| {
-            c.settings.cut_shadow_rays = true;
+            c.settings.light_epsilon = light;
             c.settings.epsilon = e;
         }));
     }
@@ -248,6 +251,7 @@ fn chart_configs(quick: bool) -> Vec<Config> {
     v.push(Config::vary("preset", "preset:exact", |c| {
         c.settings.max_depth = hall::reference::render::REFERENCE_DEPTH;
         c.settings.epsilon = 0.0;
+        c.settings.light_epsilon = 0.0;
     }));
     v.push(Config::vary("preset", "preset:balanced", |c| {
         c.power = PowerMethod::Integer;

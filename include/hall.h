@@ -129,6 +129,8 @@ enum hall_detail
   HALL_DETAIL_RAY_ORIGIN = 10,
   // A primary ray's direction is zero or not finite.
   HALL_DETAIL_RAY_DIRECTION = 11,
+  // Settings: the light ε (`light_epsilon`) is negative, NaN or infinite.
+  HALL_DETAIL_LIGHT_EPSILON = 12,
   // A material coefficient (ksr, kst, kdr) is negative or not finite.
   HALL_DETAIL_MATERIAL_COEFFICIENT = 20,
   // A material color (Fdr, a constant Fresnel, F0, an attenuation) has a negative or
@@ -842,10 +844,13 @@ typedef struct hall_settings {
   // Added in hall.h 0.4 within ABI 1: a host built against an older header passes the older
   // `size`, `HALL_SETTINGS_SIZE_0_3`, and gets the default.
   uint32_t bands;
-  // 1: ε cuts shadow rays too (a light whose branch weight at a hit is below epsilon gets
-  // no shadow ray and adds nothing there; counted in `hall_counters.cut_by_epsilon`); 0, the
-  // default: every light that contributes gets its shadow ray. Other values are invalid.
-  uint32_t cut_shadow_rays;
+  // The light ε (≥ 0, finite): at each hit, a light whose weight (what it could add, as a
+  // fraction of its intensity, times the path weight) is below it gets no shadow ray and adds
+  // nothing there (counted in `hall_counters.cut_by_epsilon`). 2⁻²⁴ by default, which skips
+  // only lights below the resolution of an f32 of their own intensity; 0 casts a shadow ray
+  // for every light that adds anything; `epsilon` cuts shadow rays as ε cuts branches.
+  // Added in hall.h 0.4 with `bands`: an older header's `size` gets the default.
+  float light_epsilon;
 } hall_settings;
 
 // What a trace did.
@@ -1195,7 +1200,7 @@ struct hall_settings_0_3 hall_settings_default(void);
 // Writes the default settings into the first `size` bytes of `*out` and sets `out->size` to
 // `size`: `size` is `sizeof(hall_settings)` (every field: depth 12, ε = 1/1024, robust
 // offsets, fixed distance 1e-4 if selected, black at the bottom, the Hall shader, air outside,
-// a ray budget of 65,536, 12 wavelength bands, no ε cut of shadow rays) or an older header's
+// a ray budget of 65,536, 12 wavelength bands, a light ε of 2⁻²⁴) or an older header's
 // `sizeof` (only its fields are written). Call it as `hall_settings_init(&s, sizeof s)`.
 //
 // Returns `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT` (NULL `out`) or

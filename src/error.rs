@@ -40,6 +40,8 @@ pub enum Problem {
     RayOrigin = 10,
     /// A primary ray's direction is zero or not finite.
     RayDirection = 11,
+    /// Settings: the light ε (`light_epsilon`) is negative, NaN or infinite.
+    LightEpsilon = 12,
     /// A material coefficient (ksr, kst, kdr) is negative or not finite.
     MaterialCoefficient = 20,
     /// A material color (Fdr, a constant Fresnel, F0, an attenuation) has a negative or
@@ -100,7 +102,7 @@ pub enum Problem {
 
 impl Problem {
     /// Every problem, in code order (for tables and tests).
-    pub const ALL: [Problem; 35] = [
+    pub const ALL: [Problem; 36] = [
         Problem::Epsilon,
         Problem::FixedOffset,
         Problem::OutsideIndex,
@@ -112,6 +114,7 @@ impl Problem {
         Problem::Bands,
         Problem::RayOrigin,
         Problem::RayDirection,
+        Problem::LightEpsilon,
         Problem::MaterialCoefficient,
         Problem::MaterialColor,
         Problem::MaterialExponent,
@@ -174,6 +177,7 @@ impl Problem {
             Problem::StructSize => c"a struct's size field does not match this library's hall.h",
             Problem::RayOrigin => c"the ray's origin is not finite or beyond 1e30",
             Problem::RayDirection => c"the ray's direction is zero or not finite",
+            Problem::LightEpsilon => c"light_epsilon is negative or not finite",
             Problem::MaterialCoefficient => c"a material coefficient is negative or not finite",
             Problem::MaterialColor => c"a material color is negative or not finite",
             Problem::MaterialExponent => c"a material exponent is negative or NaN",

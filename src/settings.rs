@@ -52,8 +52,8 @@ pub struct Settings {
     /// Clamped to [`MAX_DEPTH_CAP`].
     pub max_depth: u32,
     /// A branch is traced only if its weight is above zero and at least `epsilon`. 0 traces
-    /// every branch with a non-zero weight. With [`cut_shadow_rays`](Self::cut_shadow_rays)
-    /// it applies to the lights' shadow rays as well.
+    /// every branch with a non-zero weight. Shadow rays have their own threshold,
+    /// [`light_epsilon`](Self::light_epsilon).
     pub epsilon: f32,
     /// How secondary rays start off a surface.
     pub offset: Offset,
@@ -75,21 +75,33 @@ pub struct Settings {
     /// against 64 bands. A scene without a dispersive material traces the same tree, bit for
     /// bit, whatever this is.
     pub bands: u32,
-    /// Whether ε cuts shadow rays as it cuts reflected and transmitted branches: with `true`, a
-    /// light whose branch weight at a hit is below [`epsilon`](Self::epsilon) gets no shadow ray
-    /// and adds nothing there. The weight is max_c(w_c · c_c) / max_c(I_c), for the hit's path
-    /// weight `w`, the light's unshadowed color `c` there (what the shader returns before the
-    /// shadow ray) and its intensity `I`: what the light could add, at most that weight times
-    /// its largest channel. Cut lights count in [`Counters::cut_by_epsilon`] and their weights
-    /// in [`Counters::cut_weight`]. `false` (the default) casts a shadow ray for every light
-    /// that contributes anything, so the default renders keep their measured error; `true`
-    /// trades error for fewer shadow rays: docs/tradeoff.md, rows `cut-shadow-rays`.
-    pub cut_shadow_rays: bool,
+    /// The light ε: at each hit, a light whose weight is below it gets no shadow ray and adds
+    /// nothing there. The weight is max_c(w_c · c_c) / max_c(I_c), for the hit's path weight
+    /// `w`, the light's unshadowed color `c` there (what the shader returns before the shadow
+    /// ray) and its intensity `I`: the light could add at most that weight times its largest
+    /// channel. Cut lights count in [`Counters::cut_by_epsilon`] and their weights in
+    /// [`Counters::cut_weight`], so the bound on what cutting loses holds for them too.
+    ///
+    /// The default, [`DEFAULT_LIGHT_EPSILON`] (2⁻²⁴), skips only lights that could add less than
+    /// one part in 2²⁴ of their own intensity, below the resolution of an f32 of that
+    /// intensity: the tail of a sharp highlight's lobe, which is tiny but not zero over most of
+    /// the hemisphere. It casts a quarter fewer shadow rays on the default scene and half on
+    /// the glass scene, and every error of docs/tradeoff.md stays as it was to five digits.
+    /// 0 casts a shadow ray for every light that adds anything at all (what hall did before
+    /// 0.4). Setting it to [`epsilon`](Self::epsilon) cuts shadow rays as ε cuts branches, which
+    /// trades error for time (docs/tradeoff.md, rows `light-eps=`). Negative, NaN or infinite:
+    /// [`Problem::LightEpsilon`].
+    pub light_epsilon: f32,
 }
 
 /// The default [`Settings::bands`]: 12 wavelength bands, the fewest whose mean error against 64
 /// bands is below 1/255 on the prism and diamond scenes (docs/tradeoff.md, "Spectral bands").
 pub const DEFAULT_BANDS: u32 = 12;
+
+/// The default [`Settings::light_epsilon`]: 2⁻²⁴ (5.96 × 10⁻⁸), half of `f32::EPSILON`. A
+/// light that could add less than this fraction of its own intensity at a hit gets no shadow
+/// ray.
+pub const DEFAULT_LIGHT_EPSILON: f32 = 1.0 / 16_777_216.0;
 
 /// The default [`Settings::ray_budget`]: 65,536 rays per primary ray.
 pub const DEFAULT_RAY_BUDGET: u32 = 1 << 16;
@@ -97,7 +109,7 @@ pub const DEFAULT_RAY_BUDGET: u32 = 1 << 16;
 impl Default for Settings {
     /// Depth 12, ε = 1/1024, robust offsets, black at the bottom, air outside, a budget of
     /// [`DEFAULT_RAY_BUDGET`] rays per primary ray, [`DEFAULT_BANDS`] wavelength bands, a
-    /// shadow ray for every light that contributes.
+    /// light ε of [`DEFAULT_LIGHT_EPSILON`].
     fn default() -> Self {
         Self {
             max_depth: 12,
@@ -107,7 +119,7 @@ impl Default for Settings {
             outside: Medium::AIR,
             ray_budget: DEFAULT_RAY_BUDGET,
             bands: DEFAULT_BANDS,
-            cut_shadow_rays: false,
+            light_epsilon: DEFAULT_LIGHT_EPSILON,
         }
     }
 }
@@ -116,13 +128,17 @@ impl Settings {
     /// Checks the settings, as [`Tracer::new`](crate::Tracer::new) does once.
     ///
     /// # Errors
-    /// [`TraceError::InvalidSettings`] with [`Problem::Epsilon`], [`Problem::FixedOffset`] (a
+    /// [`TraceError::InvalidSettings`] with [`Problem::Epsilon`], [`Problem::LightEpsilon`],
+    /// [`Problem::FixedOffset`] (a
     /// fixed offset negative, NaN or beyond [`MAX_COORDINATE`](crate::offset::MAX_COORDINATE)),
     /// [`Problem::OutsideIndex`], [`Problem::OutsideAttenuation`] or [`Problem::Bands`].
     pub fn validate(&self) -> Result<(), TraceError> {
         let bad = |p| Err(TraceError::InvalidSettings(p));
         if !(self.epsilon >= 0.0 && self.epsilon.is_finite()) {
             return bad(Problem::Epsilon);
+        }
+        if !(self.light_epsilon >= 0.0 && self.light_epsilon.is_finite()) {
+            return bad(Problem::LightEpsilon);
         }
         if let Offset::Fixed(e) = self.offset
             && !(0.0..=crate::offset::MAX_COORDINATE).contains(&e)
@@ -159,8 +175,8 @@ pub struct Counters {
     pub nodes: u64,
     /// The deepest level of any ray cast (the primary ray is 0).
     pub deepest: u32,
-    /// Branches not traced because their weight was below ε (with
-    /// [`Settings::cut_shadow_rays`], lights given no shadow ray for it too).
+    /// Branches not traced because their weight was below ε, and lights given no shadow ray
+    /// because theirs was below [`Settings::light_epsilon`].
     pub cut_by_epsilon: u64,
     /// Branches not traced because of the depth limit.
     pub cut_by_depth: u64,

@@ -832,8 +832,8 @@ impl<Sh: Shader> Tracer<Sh> {
         if !(lit_front || lit_back) {
             return color;
         }
-        // Whether ε cuts lights here ([`Settings::cut_shadow_rays`]), read once.
-        let cut = self.settings.cut_shadow_rays;
+        // Whether the light ε cuts lights ([`Settings::light_epsilon`] above 0), read once.
+        let cut = self.settings.light_epsilon > 0.0;
         if self.shader.diffuse_only(m) {
             // Lights on the viewer's side only, each with the diffuse term alone: a loop with
             // no highlight code in it (and so nothing but the shadow query called from it).
@@ -904,9 +904,9 @@ impl<Sh: Shader> Tracer<Sh> {
         color
     }
 
-    /// For [`Settings::cut_shadow_rays`]: whether the light of sample `s`, whose unshadowed
-    /// color at this hit is `c` (not black) and the hit's path weight `w`, is a branch below ε:
-    /// its weight max_c(w·c) / max_c(I) is, and it is counted as a cut branch.
+    /// Whether the light of sample `s`, whose unshadowed color at this hit is `c` (not black)
+    /// and the hit's path weight `w`, is below the light ε ([`Settings::light_epsilon`]): its
+    /// weight max_c(w·c) / max_c(I) is, and it is counted as a cut branch.
     #[inline(always)]
     fn light_below_epsilon<B: Breakdown>(
         &self,
@@ -918,7 +918,7 @@ impl<Sh: Shader> Tracer<Sh> {
         // I is not black where c is not (the shader's colors are linear in I); the quotient
         // of two finite non-negative numbers, it is finite or +∞ (then not below ε).
         let weight = w.mul_nn(c).max_channel() / s.intensity.max_channel();
-        if weight < self.settings.epsilon {
+        if weight < self.settings.light_epsilon {
             acc.counters.cut_by_epsilon += 1;
             acc.counters.cut_weight += f64::from(weight);
             return true;

@@ -257,19 +257,17 @@ fn rust_light(l: &hall_light) -> Result<Light, Problem> {
 /// C settings as Rust reads them (`size` 0: the defaults), with the shader (0 Hall, 1 Phong).
 fn rust_settings(s: &hall_settings) -> Result<(Settings, u32), Problem> {
     // An older header's struct ends before `bands`, which then takes its default, as does
-    // `cut_shadow_rays` after it.
-    let (bands, cut) = match s.size as usize {
+    // `light_epsilon` after it.
+    let (bands, light_epsilon) = match s.size as usize {
         0 => return Ok((Settings::default(), 0)),
-        n if n == size_of::<hall_settings>() => (s.bands, s.cut_shadow_rays),
-        hall::ffi::HALL_SETTINGS_SIZE_0_3 => (hall::settings::DEFAULT_BANDS, 0),
+        n if n == size_of::<hall_settings>() => (s.bands, s.light_epsilon),
+        hall::ffi::HALL_SETTINGS_SIZE_0_3 => (
+            hall::settings::DEFAULT_BANDS,
+            hall::settings::DEFAULT_LIGHT_EPSILON,
+        ),
         _ => return Err(Problem::StructSize),
     };
     let value = Problem::SettingsValue;
-    let cut_shadow_rays = match cut {
-        0 => false,
-        1 => true,
-        _ => return Err(value),
-    };
     let offset = match s.offset {
         0 => Offset::Robust,
         1 => Offset::Fixed(s.fixed_offset),
@@ -295,7 +293,7 @@ fn rust_settings(s: &hall_settings) -> Result<(Settings, u32), Problem> {
         },
         ray_budget: s.ray_budget,
         bands,
-        cut_shadow_rays,
+        light_epsilon,
     };
     settings.validate().map_err(|e| e.problem())?;
     Ok((settings, s.shader))
@@ -331,7 +329,7 @@ fn c_settings(s: &Settings, shader: u32) -> hall_settings {
         },
         ray_budget: s.ray_budget,
         bands: s.bands,
-        cut_shadow_rays: u32::from(s.cut_shadow_rays),
+        light_epsilon: s.light_epsilon,
     }
 }
 
@@ -1139,7 +1137,17 @@ fn some_vec3() -> impl Strategy<Value = hall_vec3> {
 fn any_settings() -> impl Strategy<Value = hall_settings> {
     (
         (0u32..40, any_f32(), small_enum(), any_f32()),
-        (small_enum(), small_enum(), any_f32(), prop_oneof![4 => Just(0u32), 4 => Just(1), 1 => 2u32..]),
+        (
+            small_enum(),
+            small_enum(),
+            any_f32(),
+            prop_oneof![
+                4 => Just(hall::settings::DEFAULT_LIGHT_EPSILON),
+                2 => Just(0.0f32),
+                2 => 0.0f32..0.01,
+                1 => any_f32(),
+            ],
+        ),
         prop_oneof![
             6 => Just(hall_attenuation::default()),
             1 => (small_enum(), any_rgb()).prop_map(|(kind, value)| hall_attenuation { kind: kind % 4, value }),
@@ -1151,7 +1159,7 @@ fn any_settings() -> impl Strategy<Value = hall_settings> {
         ],
     )
         .prop_map(
-            |((max_depth, epsilon, offset, fixed), (bottom, shader, ior, cut), attenuation, size)| {
+            |((max_depth, epsilon, offset, fixed), (bottom, shader, ior, light), attenuation, size)| {
                 let mut s = hall_settings::defaults();
                 s.size = size;
                 s.max_depth = max_depth;
@@ -1166,7 +1174,7 @@ fn any_settings() -> impl Strategy<Value = hall_settings> {
                     s.outside_ior = ior;
                 }
                 s.outside_attenuation = attenuation;
-                s.cut_shadow_rays = cut;
+                s.light_epsilon = light;
                 s
             },
         )
@@ -2811,10 +2819,17 @@ fn bad_settings_give_the_rust_problem() {
         (hall_settings { shader: 2, ..d }, Problem::SettingsValue),
         (
             hall_settings {
-                cut_shadow_rays: 2,
+                light_epsilon: -1.0,
                 ..d
             },
-            Problem::SettingsValue,
+            Problem::LightEpsilon,
+        ),
+        (
+            hall_settings {
+                light_epsilon: f32::NAN,
+                ..d
+            },
+            Problem::LightEpsilon,
         ),
         (
             hall_settings {

@@ -433,7 +433,7 @@ fn c_settings(s: &Settings, shader: u32) -> hall_settings {
         outside_attenuation: (&s.outside.attenuation).into(),
         ray_budget: s.ray_budget,
         bands: s.bands,
-        cut_shadow_rays: u32::from(s.cut_shadow_rays),
+        light_epsilon: s.light_epsilon,
     }
 }
 
@@ -2087,9 +2087,13 @@ fn settings() -> impl Strategy<Value = Settings> {
             3 => Just(Medium::AIR),
             1 => (index(), attenuation()).prop_map(|(ior, attenuation)| Medium { ior, attenuation }),
         ],
-        any::<bool>(),
+        prop_oneof![
+            Just(hall::settings::DEFAULT_LIGHT_EPSILON),
+            Just(0.0f32),
+            Just(1.0f32 / 1024.0),
+        ],
     )
-        .prop_map(|(max_depth, epsilon, offset, bottom, outside, cut_shadow_rays)| Settings {
+        .prop_map(|(max_depth, epsilon, offset, bottom, outside, light_epsilon)| Settings {
             max_depth,
             epsilon,
             offset,
@@ -2097,7 +2101,7 @@ fn settings() -> impl Strategy<Value = Settings> {
             outside,
             ray_budget: 4096,
             bands: hall::settings::DEFAULT_BANDS,
-            cut_shadow_rays,
+            light_epsilon,
         })
 }
 

@@ -346,34 +346,69 @@ fn epsilon_cut_tree_is_smaller_and_within_the_derived_bound() {
     assert!(nodes_cut < nodes_full);
 }
 
-/// Tracers with `base` as it is and with `cut_shadow_rays` on.
-fn without_and_with_cut(base: Settings) -> (Tracer, Tracer) {
-    let cut = Settings {
-        cut_shadow_rays: true,
+/// Tracers with `base` as it is but a shadow ray for every light (light ε 0), and with light
+/// ε `light`.
+fn every_light_and_cut(base: Settings, light: f32) -> (Tracer, Tracer) {
+    let every = Settings {
+        light_epsilon: 0.0,
         ..base
     };
-    (Tracer::new(base).unwrap(), Tracer::new(cut).unwrap())
+    let cut = Settings {
+        light_epsilon: light,
+        ..base
+    };
+    (Tracer::new(every).unwrap(), Tracer::new(cut).unwrap())
 }
 
-/// With `cut_shadow_rays`, ε cuts lights as it cuts branches: the reflected and transmitted
-/// tree stays as it is, every shadow ray saved is a counted cut, and the light lost is at most
-/// the cut lights' summed weight times the brightest light (each cut light could add at most
-/// its weight times its intensity). And the setting is the default tree when nothing is cut.
+/// The light ε cuts lights as ε cuts branches: the reflected and transmitted tree stays as it
+/// is, every shadow ray saved is a counted cut, and the light lost is at most the cut lights'
+/// summed weight times the brightest light (each cut light could add at most its weight times
+/// its intensity). At the default light ε (2⁻²⁴) that bound is below f32's resolution of the
+/// light and the colors move by no more, while a quarter of the default scene's shadow rays and
+/// half of the glass scene's are saved; at light ε = ε the cut goes further.
 #[test]
-fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
-    // The default and glass scenes at the default ε (the general light loop's cuts: the glass
-    // scene's sharp highlights make most of its shadow rays), and the matte scene at a coarse
-    // ε (the diffuse-only loop's: at ε = 1/1024 a lamp on a matte wall is never that dim).
-    for (name, (scene, cam), epsilon, min_saved) in [
-        ("default", shapes::default_scene(1.0), 1.0 / 1024.0, 0.1),
-        ("glass", shapes::glass_scene(1.0), 1.0 / 1024.0, 0.5),
-        ("diffuse", shapes::diffuse_scene(1.0), 0.25, 0.05),
+fn light_epsilon_loses_at_most_its_weight_and_keeps_the_tree() {
+    let default_light = hall::settings::DEFAULT_LIGHT_EPSILON;
+    // The default and glass scenes at the default light ε and at ε (the general light loop's
+    // cuts: the sharp highlights' lobe tails make most of them), and the matte scene at a
+    // coarse ε (the diffuse-only loop's: a lamp on a matte wall is never dimmer than 2⁻²⁴, or
+    // than 1/1024).
+    for (name, (scene, cam), epsilon, light, min_saved) in [
+        (
+            "default",
+            shapes::default_scene(1.0),
+            1.0 / 1024.0,
+            default_light,
+            0.15,
+        ),
+        (
+            "glass",
+            shapes::glass_scene(1.0),
+            1.0 / 1024.0,
+            default_light,
+            0.4,
+        ),
+        (
+            "default",
+            shapes::default_scene(1.0),
+            1.0 / 1024.0,
+            1.0 / 1024.0,
+            0.25,
+        ),
+        (
+            "glass",
+            shapes::glass_scene(1.0),
+            1.0 / 1024.0,
+            1.0 / 1024.0,
+            0.6,
+        ),
+        ("diffuse", shapes::diffuse_scene(1.0), 0.25, 0.25, 0.05),
     ] {
         let base = Settings {
             epsilon,
             ..Settings::default()
         };
-        let (full, cut) = without_and_with_cut(base);
+        let (full, cut) = every_light_and_cut(base, light);
         // The example scenes' lights have no falloff: what reaches a hit is the intensity.
         let i_max = scene
             .lights
@@ -381,7 +416,8 @@ fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
             .iter()
             .map(|l| l.intensity().max_channel())
             .fold(0.0f32, f32::max);
-        let (mut saved, mut lights_cut, mut shadow, mut worst) = (0u64, 0u64, 0u64, 0f32);
+        let (mut saved, mut lights_cut, mut shadow, mut worst, mut most) =
+            (0u64, 0u64, 0u64, 0f32, 0f32);
         for y in (0..H).step_by(2) {
             for x in (0..W).step_by(2) {
                 let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
@@ -408,8 +444,11 @@ fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
                 shadow += ca.shadow;
                 lights_cut += cuts;
                 let bound = (cb.cut_weight - ca.cut_weight) as f32 * i_max;
+                // Each cut light's weight is below the light ε.
+                assert!(bound <= cuts as f32 * light * i_max * (1.0 + 1e-6));
                 for (fa, fb) in a.color.to_array().into_iter().zip(b.color.to_array()) {
                     let lost = fa - fb;
+                    most = most.max(lost.abs());
                     // Cutting only removes light; the rest is summed in another order.
                     assert!(
                         lost >= -1e-6 * fa.max(1.0) && lost <= bound + 1e-6 * fa.max(1.0),
@@ -422,29 +461,15 @@ fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
             }
         }
         println!(
-            "{name}: {saved} of {shadow} shadow rays saved, {lights_cut} lights cut, worst lost/bound {worst:.3}"
+            "{name}, light ε {light:e}: {saved} of {shadow} shadow rays saved, {lights_cut} lights cut, largest change {most:e}, worst lost/bound {worst:.3}"
         );
         assert!(
             saved as f64 >= min_saved * shadow as f64,
             "{name}: {saved} of {shadow} shadow rays saved"
         );
-    }
-    // With ε = 0 nothing is below ε: the same trace, bit for bit.
-    let (scene, cam) = shapes::glass_scene(1.0);
-    let zero = Settings {
-        epsilon: 0.0,
-        ..Settings::default()
-    };
-    let (a, b) = without_and_with_cut(zero);
-    for y in (0..H).step_by(9) {
-        for x in (0..W).step_by(9) {
-            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
-            let (ta, tb) = (
-                a.trace(&scene, o, d).unwrap(),
-                b.trace(&scene, o, d).unwrap(),
-            );
-            assert_eq!(bits(ta.color), bits(tb.color));
-            assert_eq!(ta.counters, tb.counters);
+        if light == default_light {
+            // What the default cut moves is below an f32 step of a unit color.
+            assert!(most <= f32::EPSILON, "{name}: a color moved by {most:e}");
         }
     }
 }
@@ -454,7 +479,7 @@ fn cut_shadow_rays_lose_at_most_their_weight_and_keep_the_tree() {
 /// weight 0.1: the light's weight 0.024 is below ε = 0.05, the branch's 0.1 is not), and not
 /// where the floor is seen directly (weight 0.24).
 #[test]
-fn cut_shadow_rays_weigh_a_light_by_its_path() {
+fn light_epsilon_weighs_a_light_by_its_path() {
     let weak_mirror = Material {
         ksr: 0.1,
         fsr: Fresnel::Constant(Rgb::WHITE),
@@ -477,7 +502,7 @@ fn cut_shadow_rays_weigh_a_light_by_its_path() {
         epsilon: 0.05,
         ..Settings::default()
     };
-    let (full, cut) = without_and_with_cut(settings);
+    let (full, cut) = every_light_and_cut(settings, 0.05);
     // Through the mirror: it reflects (1, −0.25, 0) down onto the floor at the origin.
     let (o, d) = (Vec3::new(0.0, 0.5, 0.0), Vec3::new(1.0, -0.25, 0.0));
     let (a, b) = (
@@ -810,17 +835,18 @@ fn color_only_traces_are_the_full_traces_bit_for_bit() {
         ("glass", shapes::glass_scene(1.0)),
         ("diffuse", shapes::diffuse_scene(1.0)),
     ] {
-        for (depth, eps, bottom, cut_shadow_rays) in [
-            (12, 1.0 / 1024.0, hall::Bottom::Black, false),
-            (3, 0.0, hall::Bottom::Background, false),
-            (32, 1.0 / 64.0, hall::Bottom::Ambient, false),
-            (12, 1.0 / 1024.0, hall::Bottom::Black, true),
+        let default_light = hall::settings::DEFAULT_LIGHT_EPSILON;
+        for (depth, eps, bottom, light_epsilon) in [
+            (12, 1.0 / 1024.0, hall::Bottom::Black, default_light),
+            (3, 0.0, hall::Bottom::Background, 0.0),
+            (32, 1.0 / 64.0, hall::Bottom::Ambient, default_light),
+            (12, 1.0 / 1024.0, hall::Bottom::Black, 1.0 / 1024.0),
         ] {
             let tracer = Tracer::new(Settings {
                 max_depth: depth,
                 epsilon: eps,
                 bottom,
-                cut_shadow_rays,
+                light_epsilon,
                 ..Settings::default()
             })
             .unwrap();

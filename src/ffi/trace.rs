@@ -81,10 +81,13 @@ pub struct hall_settings {
     /// Added in hall.h 0.4 within ABI 1: a host built against an older header passes the older
     /// `size`, `HALL_SETTINGS_SIZE_0_3`, and gets the default.
     pub bands: u32,
-    /// 1: ε cuts shadow rays too (a light whose branch weight at a hit is below epsilon gets
-    /// no shadow ray and adds nothing there; counted in `hall_counters.cut_by_epsilon`); 0, the
-    /// default: every light that contributes gets its shadow ray. Other values are invalid.
-    pub cut_shadow_rays: u32,
+    /// The light ε (≥ 0, finite): at each hit, a light whose weight (what it could add, as a
+    /// fraction of its intensity, times the path weight) is below it gets no shadow ray and adds
+    /// nothing there (counted in `hall_counters.cut_by_epsilon`). 2⁻²⁴ by default, which skips
+    /// only lights below the resolution of an f32 of their own intensity; 0 casts a shadow ray
+    /// for every light that adds anything; `epsilon` cuts shadow rays as ε cuts branches.
+    /// Added in hall.h 0.4 with `bands`: an older header's `size` gets the default.
+    pub light_epsilon: f32,
 }
 
 /// `sizeof(hall_settings)` of headers before 0.4 (no `bands`), still accepted.
@@ -240,7 +243,7 @@ pub extern "C" fn hall_settings_default() -> hall_settings_0_3 {
 /// Writes the default settings into the first `size` bytes of `*out` and sets `out->size` to
 /// `size`: `size` is `sizeof(hall_settings)` (every field: depth 12, ε = 1/1024, robust
 /// offsets, fixed distance 1e-4 if selected, black at the bottom, the Hall shader, air outside,
-/// a ray budget of 65,536, 12 wavelength bands, no ε cut of shadow rays) or an older header's
+/// a ray budget of 65,536, 12 wavelength bands, a light ε of 2⁻²⁴) or an older header's
 /// `sizeof` (only its fields are written). Call it as `hall_settings_init(&s, sizeof s)`.
 ///
 /// Returns `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT` (NULL `out`) or
@@ -294,7 +297,7 @@ fn defaults() -> hall_settings {
         outside_attenuation: hall_attenuation::default(),
         ray_budget: s.ray_budget,
         bands: s.bands,
-        cut_shadow_rays: u32::from(s.cut_shadow_rays),
+        light_epsilon: s.light_epsilon,
     }
 }
 
@@ -330,11 +333,7 @@ fn settings_from(s: &hall_settings) -> Result<(Settings, hall_shader), Fail> {
         },
         ray_budget: s.ray_budget,
         bands: s.bands,
-        cut_shadow_rays: match s.cut_shadow_rays {
-            0 => false,
-            1 => true,
-            _ => return Err(value),
-        },
+        light_epsilon: s.light_epsilon,
     };
     settings.validate()?;
     Ok((settings, shader))

@@ -811,6 +811,7 @@ static const uint32_t KNOWN_DETAILS[] = {
     HALL_DETAIL_BANDS,
     HALL_DETAIL_RAY_ORIGIN,
     HALL_DETAIL_RAY_DIRECTION,
+    HALL_DETAIL_LIGHT_EPSILON,
     HALL_DETAIL_MATERIAL_COEFFICIENT,
     HALL_DETAIL_MATERIAL_COLOR,
     HALL_DETAIL_MATERIAL_EXPONENT,
@@ -839,7 +840,7 @@ static const uint32_t KNOWN_DETAILS[] = {
 #define KNOWN_DETAIL_COUNT (sizeof KNOWN_DETAILS / sizeof KNOWN_DETAILS[0])
 
 static void details(void) {
-    static const uint32_t unknown[] = {12, 19, 27, 29, 34,  39,   43,        49,
+    static const uint32_t unknown[] = {13, 19, 27, 29, 34,  39,   43,        49,
                                        59, 61, 62, 99, 100, 1000, UINT32_MAX};
     size_t i, j;
     CHECK(hall_detail_str(0) != NULL && strcmp(hall_detail_str(0), "no detail") == 0);
@@ -1441,12 +1442,8 @@ static void tracers(void) {
     st.outside_attenuation.kind = 3;
     EXPECT_UNTOUCHED(t, err, hall_tracer_new(&st, &t, &err), HALL_STATUS_INVALID_ARGUMENT,
                      HALL_DETAIL_SETTINGS_VALUE);
-    /* cut_shadow_rays is 0 or 1. */
-    CHECK(def.cut_shadow_rays == 0);
-    st = def;
-    st.cut_shadow_rays = 2;
-    EXPECT_UNTOUCHED(t, err, hall_tracer_new(&st, &t, &err), HALL_STATUS_INVALID_ARGUMENT,
-                     HALL_DETAIL_SETTINGS_VALUE);
+    /* The light epsilon defaults to 2^-24. */
+    CHECK(def.light_epsilon == 1.0f / 16777216.0f);
 
     /* Bad numbers. */
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
@@ -1454,6 +1451,10 @@ static void tracers(void) {
         st.epsilon = bad[i];
         EXPECT_UNTOUCHED(t, err, hall_tracer_new(&st, &t, &err), HALL_STATUS_INVALID_ARGUMENT,
                          HALL_DETAIL_EPSILON);
+        st = def;
+        st.light_epsilon = bad[i];
+        EXPECT_UNTOUCHED(t, err, hall_tracer_new(&st, &t, &err), HALL_STATUS_INVALID_ARGUMENT,
+                         HALL_DETAIL_LIGHT_EPSILON);
         st = def;
         st.offset = HALL_OFFSET_FIXED;
         st.fixed_offset = bad[i];
