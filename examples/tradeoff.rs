@@ -1876,6 +1876,27 @@ fn summarize(
             );
         }
     }
+    for scene in ["default", "glass", "diffuse"] {
+        // The default light ε (2⁻²⁴) against a shadow ray for every light.
+        if let (Some(d), Some(z)) = (find(scene, "default"), find(scene, "light-eps=0")) {
+            let _ = writeln!(
+                s,
+                "- {scene} scene, the default light ε (2⁻²⁴) against a shadow ray for every \
+                 light (`light-eps=0`): {} rays instead of {} ({:+.1} %), {:.4}s instead of \
+                 {:.4}s ({:.2}× faster), MAE {} and {}, p99.9 {} and {}.",
+                d.rays,
+                z.rays,
+                (d.rays as f64 / z.rays as f64 - 1.0) * 100.0,
+                d.time,
+                z.time,
+                z.time / d.time,
+                fmt_e(d.mae),
+                fmt_e(z.mae),
+                fmt_e(d.p999),
+                fmt_e(z.p999),
+            );
+        }
+    }
     if let [one, two] = threads {
         let _ = writeln!(
             s,

@@ -915,9 +915,14 @@ impl<Sh: Shader> Tracer<Sh> {
         s: &LightSample,
         acc: &mut Acc<B>,
     ) -> bool {
-        // I is not black where c is not (the shader's colors are linear in I); the quotient
-        // of two finite non-negative numbers, it is finite or +∞ (then not below ε).
-        let weight = w.mul_nn(c).max_channel() / s.intensity.max_channel();
+        // Every operand is finite and non-negative (w·c may round up to +∞, which is not
+        // below anything), so the largest channel needs no NaN handling: one `maxss` each.
+        let max = |a: f32, b: f32| if a > b { a } else { b };
+        let wc = max(max(w.r * c.r, w.g * c.g), w.b * c.b);
+        let i = max(max(s.intensity.r, s.intensity.g), s.intensity.b);
+        // I is not black where c is not (the shader's colors are linear in I), so the weight
+        // wc / I is finite or +∞ (then not below ε).
+        let weight = wc / i;
         if weight < self.settings.light_epsilon {
             acc.counters.cut_by_epsilon += 1;
             acc.counters.cut_weight += f64::from(weight);
