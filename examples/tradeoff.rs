@@ -1883,13 +1883,13 @@ fn summarize(
                 s,
                 "- {scene} scene, the default light ε (2⁻²⁴) against a shadow ray for every \
                  light (`light-eps=0`): {} rays instead of {} ({:+.1} %), {:.4}s instead of \
-                 {:.4}s ({:.2}× faster), MAE {} and {}, p99.9 {} and {}.",
+                 {:.4}s ({:.2}× the time), MAE {} and {}, p99.9 {} and {}.",
                 d.rays,
                 z.rays,
                 (d.rays as f64 / z.rays as f64 - 1.0) * 100.0,
                 d.time,
                 z.time,
-                z.time / d.time,
+                d.time / z.time,
                 fmt_e(d.mae),
                 fmt_e(z.mae),
                 fmt_e(d.p999),
