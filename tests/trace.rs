@@ -530,6 +530,61 @@ fn light_epsilon_weighs_a_light_by_its_path() {
     assert_eq!(bits(a.color), bits(b.color));
 }
 
+/// The light ε's boundary, exactly: a colored light straight above a white matte floor, seen
+/// straight down, has weight max_c(w·c)/max_c(I) = 1 (w = 1, c = I · N·L with N·L = 1). The
+/// brightest channel is red, green and blue in turn, so a weight that left a channel out of
+/// either maximum would be 2 or 4 for one of them. At light ε 1 the light keeps its shadow ray
+/// (the cut is for weights *below* it); one ulp above 1 it is cut, counted, and its weight, 1,
+/// is what `cut_weight` records.
+#[test]
+fn light_epsilon_cuts_below_it_and_keeps_what_is_at_it() {
+    for intensity in [
+        Rgb::new(1.0, 0.25, 0.5),
+        Rgb::new(0.25, 1.0, 0.5),
+        Rgb::new(0.25, 0.5, 1.0),
+    ] {
+        let scene = ListScene {
+            solids: Vec::new(),
+            shapes: vec![Shape::Plane(Plane::infinite(
+                Vec3::ZERO,
+                Vec3::Y,
+                Surface::Uniform(0),
+            ))],
+            materials: Materials::new(vec![Material::matte(Rgb::WHITE)]).unwrap(),
+            lights: lights(vec![Light::point(Vec3::new(0.0, 2.0, 0.0), intensity)]),
+            ambient: Rgb::BLACK,
+            sky: Sky::uniform(Rgb::BLACK),
+        };
+        let (o, d) = (Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, -1.0, 0.0));
+        let trace = |light_epsilon: f32| {
+            Tracer::new(Settings {
+                light_epsilon,
+                ..Settings::default()
+            })
+            .unwrap()
+            .trace(&scene, o, d)
+            .unwrap()
+        };
+        let every = trace(0.0);
+        assert_eq!(every.counters.shadow, 1);
+        assert_eq!(bits(every.color), bits(intensity));
+        let at = trace(1.0);
+        assert_eq!(
+            at.counters, every.counters,
+            "{intensity:?}: a weight of exactly light ε is kept"
+        );
+        assert_eq!(bits(at.color), bits(every.color));
+        let above = trace(1.0f32.next_up());
+        assert_eq!(above.counters.shadow, 0, "{intensity:?}");
+        assert_eq!(
+            above.counters.cut_by_epsilon,
+            every.counters.cut_by_epsilon + 1
+        );
+        assert_eq!(above.counters.cut_weight, every.counters.cut_weight + 1.0);
+        assert!(above.color.is_black());
+    }
+}
+
 #[test]
 fn work_follows_need() {
     let (mut scene, cam) = shapes::default_scene(1.0);
