@@ -2,9 +2,9 @@
 //!
 //! A host implements [`Scene`] over its own geometry (a BVH, Embree, anything): closest-hit
 //! queries and occlusion queries for shadow rays. [`Tracer`] evaluates the tree of one ray:
-//! at each hit a shadow ray per light, the reflected ray and the transmitted ray, each weighted
-//! by its coefficient and Fresnel factor and attenuated over its length; it stops at a maximum
-//! depth or when a branch's weight falls below ε. The shading step is the [`Shader`] trait:
+//! at each hit a shadow ray per light that can show, the reflected ray and the transmitted
+//! ray, each weighted by its coefficient and Fresnel factor and attenuated over its length; it
+//! stops at a maximum depth or when a branch's weight falls below ε. The shading step is the [`Shader`] trait:
 //! [`HallShader`] is the default, [`PhongShader`] Phong highlights in Whitted's tree.
 //!
 //! **Depth.** The primary ray is depth 0; a ray spawned at a hit of a depth-d ray has depth
@@ -24,6 +24,13 @@
 //! so over at most `max_depth + 1` levels ending in the background,
 //! L_max ≤ (max_depth + 1) · L_local + max background. `tests/trace.rs` checks this bound pixel by
 //! pixel.
+//!
+//! **Shadow rays.** A light gets its shadow ray at a hit unless its weight there, what it could
+//! add as a fraction of its intensity (max_c(w·c)/max_c(I) for the path weight w and the
+//! light's unshadowed color c), is below [`Settings::light_epsilon`], by default 2⁻²⁴: below
+//! the resolution of an f32 of the light's own intensity. Such a light is counted as a cut
+//! branch, its weight goes into [`Counters::cut_weight`], and what it loses, at most its weight
+//! times its intensity, is within the same bound.
 //!
 //! **Media.** The tracer keeps the list of media a ray is inside (the outside medium at the
 //! bottom, air by default). A ray entering a transmissive surface adds the material's inside
