@@ -141,12 +141,24 @@ fn bytes<T: Copy>(t: &T) -> &[u8] {
     unsafe { core::slice::from_raw_parts((t as *const T).cast::<u8>(), size_of::<T>()) }
 }
 
+/// The bits of `x`, with every NaN as one value: Rust leaves a NaN's sign and payload
+/// unspecified (x86 makes them the same every time, Miri picks them at random), and hall's
+/// contract for a NaN is only that it is NaN. So the twins are compared bit for bit everywhere
+/// else.
+fn canon(x: f32) -> u32 {
+    if x.is_nan() {
+        f32::NAN.to_bits()
+    } else {
+        x.to_bits()
+    }
+}
+
 fn bits3(v: Vec3) -> [u32; 3] {
-    v.to_array().map(f32::to_bits)
+    v.to_array().map(canon)
 }
 
 fn rgb_bits(c: hall_rgb) -> [u32; 3] {
-    [c.r.to_bits(), c.g.to_bits(), c.b.to_bits()]
+    [canon(c.r), canon(c.g), canon(c.b)]
 }
 
 /// A `hall_error` that no call writes: a call that reports must overwrite all of it.
@@ -703,7 +715,7 @@ proptest! {
             (hall_fresnel_schlick(c, a), fresnel::fresnel_schlick(c, a)),
         ];
         for (f, twin) in pairs {
-            prop_assert_eq!(f.to_bits(), twin.to_bits());
+            prop_assert_eq!(canon(f), canon(twin));
         }
         for (f, _) in &pairs[..3] {
             if c.is_nan() {
@@ -1679,7 +1691,8 @@ impl Scene for Recording<'_> {
 #[test]
 fn callbacks_see_the_rays_rust_scenes_see() {
     for (scene, cam) in [shapes::default_scene(1.0), shapes::glass_scene(1.0)] {
-        let (w, h) = if cfg!(miri) { (3, 2) } else { (16, 12) };
+        // Under Miri the fewest pixels whose trees reach the default scene's glass.
+        let (w, h) = if cfg!(miri) { (4, 3) } else { (16, 12) };
         let rays: Vec<hall_ray> = (0..h)
             .flat_map(|y| (0..w).map(move |x| (x, y)))
             .map(|(x, y)| {
