@@ -262,7 +262,7 @@ fn run<Sh: Shader>(a: &Args, tracer: Tracer<Sh>) -> Result<(), String> {
         c.rays()
     );
     println!(
-        "tree: {} nodes, deepest level {}, {} branches cut by epsilon, {} by depth, {} splits into bands",
+        "tree: {} nodes, deepest level {}, {} branches and lights cut by epsilon, {} by depth, {} splits into bands",
         c.nodes, c.deepest, c.cut_by_epsilon, c.cut_by_depth, c.splits
     );
     if failed > 0 {

@@ -464,7 +464,7 @@ impl GlassOutliers {
             "still not under 1/255"
         };
         format!(
-            "\n## Where the glass scene's outliers come from\n\n`preset:exact` (depth 16, ε = 0) \
+            "\n## Where the glass scene's outliers come from\n\n`preset:exact` (depth 16, ε = 0, light ε = 0) \
              against the reference, as in the glass table, and again with the checkerboard \
              floor made one color. Seen through several refractions the board shrinks, so \
              checker edges pass very close to many sample positions, and there f32 and f64 \

@@ -47,6 +47,9 @@
 #define HALL_MAX_WAVELENGTH_NM 780.0f
 /* The most wavelength bands hall_settings.bands may ask for. */
 #define HALL_MAX_BANDS 64
+/* The defaults hall_settings_init writes for hall_settings.bands and .light_epsilon (2^-24). */
+#define HALL_DEFAULT_BANDS 12
+#define HALL_DEFAULT_LIGHT_EPSILON 5.9604645e-8f
 
 /* The sizes of the structs of headers before 0.4, which hall still accepts in their `size`
  * fields: the fields added since then take their defaults. */
@@ -846,10 +849,12 @@ typedef struct hall_settings {
   uint32_t bands;
   // The light ε (≥ 0, finite): at each hit, a light whose weight (what it could add, as a
   // fraction of its intensity, times the path weight) is below it gets no shadow ray and adds
-  // nothing there (counted in `hall_counters.cut_by_epsilon`). 2⁻²⁴ by default, which skips
-  // only lights below the resolution of an f32 of their own intensity; 0 casts a shadow ray
-  // for every light that adds anything; `epsilon` cuts shadow rays as ε cuts branches.
-  // Added in hall.h 0.4 with `bands`: an older header's `size` gets the default.
+  // nothing there (counted in `hall_counters.cut_by_epsilon`). `HALL_DEFAULT_LIGHT_EPSILON`
+  // (2⁻²⁴) by default, which skips only lights below the resolution of an f32 of their own
+  // intensity; 0 casts a shadow ray for every light that adds anything (note that a zeroed
+  // struct with `size` set means 0 here: fill it with `hall_settings_init`); a value equal
+  // to `epsilon` cuts shadow rays as ε cuts branches. Added in hall.h 0.4 with `bands`: an
+  // older header's `size` gets the default.
   float light_epsilon;
 } hall_settings;
 
@@ -865,13 +870,13 @@ typedef struct hall_counters {
   uint64_t transmission;
   // Tree nodes (rays that hit and were shaded).
   uint64_t nodes;
-  // Branches cut by ε.
+  // Branches cut by ε, and lights given no shadow ray by the light ε.
   uint64_t cut_by_epsilon;
   // Branches cut by the depth limit.
   uint64_t cut_by_depth;
   // Branches cut by the ray budget.
   uint64_t cut_by_budget;
-  // Sum of the weights of cut branches.
+  // Sum of the weights of cut branches and cut lights.
   double cut_weight;
   // Deepest level of any ray cast.
   uint32_t deepest;

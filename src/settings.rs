@@ -86,7 +86,8 @@ pub struct Settings {
     /// one part in 2²⁴ of their own intensity, below the resolution of an f32 of that
     /// intensity: the tail of a sharp highlight's lobe, which is tiny but not zero over most of
     /// the hemisphere. It casts a quarter fewer shadow rays on the default scene and half on
-    /// the glass scene, and every error of docs/tradeoff.md stays as it was to five digits.
+    /// the glass scene, and every error of docs/tradeoff.md stays as it was to five digits
+    /// but those of the deepest ε = 0 configurations (which move by at most 0.05 %).
     /// 0 casts a shadow ray for every light that adds anything at all (what hall did before
     /// 0.4). Setting it to [`epsilon`](Self::epsilon) cuts shadow rays as ε cuts branches, which
     /// trades error for time (docs/tradeoff.md, rows `light-eps=`). Negative, NaN or infinite:

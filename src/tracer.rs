@@ -18,7 +18,7 @@
 //! branch returns the [`Bottom`] answer instead. Each cut branch loses at most its weight times
 //! the largest radiance a branch can return in the scene, L_max, so a tree cut at ε differs from
 //! the full tree by at most the sum of the cut weights times L_max; [`Counters::cut_weight`]
-//! reports that sum, and each term of it is below ε. When every material conserves energy
+//! reports that sum, and each term of it is below ε (or, for a light, below the light ε). When every material conserves energy
 //! (kdr + ksr ≤ 1, kst ≤ 1, colors ≤ 1, reflected plus transmitted weight ≤ 1), one node adds at
 //! most L_local = Σj Ilj + Ia (largest channels) and passes on at most what its children return,
 //! so over at most `max_depth + 1` levels ending in the background,
@@ -922,8 +922,10 @@ impl<Sh: Shader> Tracer<Sh> {
         s: &LightSample,
         acc: &mut Acc<B>,
     ) -> bool {
-        // Every operand is finite and non-negative (w·c may round up to +∞, which is not
-        // below anything), so the largest channel needs no NaN handling: one `maxss` each.
+        // Every operand is non-negative and not NaN, so the largest channel needs no NaN
+        // handling: one `maxss` each. w·c may round up to +∞ (not below anything), and so may
+        // an intensity with inverse-square falloff very near its light: then the weight is
+        // ∞/∞ = NaN, not below anything either, and the light keeps its shadow ray.
         let max = |a: f32, b: f32| if a > b { a } else { b };
         let wc = max(max(w.r * c.r, w.g * c.g), w.b * c.b);
         let i = max(max(s.intensity.r, s.intensity.g), s.intensity.b);

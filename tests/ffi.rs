@@ -1166,6 +1166,7 @@ fn any_settings() -> impl Strategy<Value = hall_settings> {
         ],
         prop_oneof![
             8 => Just(size_of::<hall_settings>() as u32),
+            1 => Just(hall::ffi::HALL_SETTINGS_SIZE_0_3 as u32),
             1 => Just(0u32),
             1 => any::<u32>(),
         ],
@@ -1751,6 +1752,71 @@ fn callbacks_see_the_rays_rust_scenes_see() {
             assert_eq!(x, y, "query {i}");
         }
     }
+}
+
+/// A host built against hall.h 0.3 passes the older `size`, which ends before `light_epsilon`:
+/// its tracer gets the default light ε (2⁻²⁴), as a current host's `hall_settings_init` does.
+/// On the glass scene that shows in the shadow rays (the sharp highlights' tails are cut), and
+/// a light ε of 0 casts more.
+#[test]
+fn an_old_layout_tracer_gets_the_default_light_epsilon() {
+    let (scene, cam) = shapes::glass_scene(1.0);
+    let (w, h) = if cfg!(miri) { (4, 3) } else { (16, 12) };
+    let rays: Vec<hall_ray> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+            primary(o, d)
+        })
+        .collect();
+    let mats: Vec<hall_material> = scene
+        .materials
+        .as_slice()
+        .iter()
+        .map(hall_material::from)
+        .collect();
+    let lights: Vec<hall_light> = scene
+        .lights
+        .as_slice()
+        .iter()
+        .map(hall_light::from)
+        .collect();
+    let rec = Recording {
+        scene: &scene,
+        primary: Cell::new(0),
+        seen: Default::default(),
+    };
+    let d = desc(
+        &rec as *const Recording as *mut c_void,
+        Some(rec_intersect),
+        Some(rec_occlusion),
+        None,
+        &mats,
+        &lights,
+        scene.ambient.into(),
+        hall_rgb::default(),
+    );
+    let cs = new_scene(&d).2.unwrap();
+    let shadow = |settings: *const hall_settings| {
+        // SAFETY: `settings` points to a live struct of at least its `size` bytes.
+        let t = new_tracer(Some(unsafe { &*settings })).2.unwrap();
+        let (st, _, out) = trace_batch(&t, &cs, &rays, hall_trace_result::default());
+        assert_eq!(st, hall_status::Ok);
+        out.iter().map(|r| r.counters.shadow).sum::<u64>()
+    };
+    let old = hall_settings_default();
+    let current = hall_settings::defaults();
+    let every = hall_settings {
+        light_epsilon: 0.0,
+        ..current
+    };
+    let (o, c, e) = (
+        shadow((&raw const old).cast::<hall_settings>()),
+        shadow(&current),
+        shadow(&every),
+    );
+    assert_eq!(o, c, "the 0.3 layout gets the default light ε");
+    assert!(c < e, "{c} shadow rays at 2^-24, {e} at 0");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -2743,6 +2809,22 @@ fn bad_settings_give_the_rust_problem() {
             ..s
         },
         Settings {
+            light_epsilon: -1.0,
+            ..s
+        },
+        Settings {
+            light_epsilon: f32::NAN,
+            ..s
+        },
+        Settings {
+            light_epsilon: f32::INFINITY,
+            ..s
+        },
+        Settings {
+            light_epsilon: f32::NEG_INFINITY,
+            ..s
+        },
+        Settings {
             offset: Offset::Fixed(-1e-4),
             ..s
         },
@@ -2840,6 +2922,20 @@ fn bad_settings_give_the_rust_problem() {
         (
             hall_settings {
                 light_epsilon: f32::NAN,
+                ..d
+            },
+            Problem::LightEpsilon,
+        ),
+        (
+            hall_settings {
+                light_epsilon: f32::INFINITY,
+                ..d
+            },
+            Problem::LightEpsilon,
+        ),
+        (
+            hall_settings {
+                light_epsilon: f32::NEG_INFINITY,
                 ..d
             },
             Problem::LightEpsilon,
@@ -3447,6 +3543,7 @@ fn settings_defaults_in_both_layouts() {
         (d.outside_ior, d.outside_attenuation, d.ray_budget)
     );
     assert_eq!(d.bands, hall::settings::DEFAULT_BANDS);
+    assert_eq!(d.light_epsilon, hall::settings::DEFAULT_LIGHT_EPSILON);
 
     let sentinel = hall_settings {
         size: 0xABAB_ABAB,

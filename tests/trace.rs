@@ -373,39 +373,25 @@ fn light_epsilon_loses_at_most_its_weight_and_keeps_the_tree() {
     // cuts: the sharp highlights' lobe tails make most of them), and the matte scene at a
     // coarse ε (the diffuse-only loop's: a lamp on a matte wall is never dimmer than 2⁻²⁴, or
     // than 1/1024).
-    for (name, (scene, cam), epsilon, light, min_saved) in [
-        (
-            "default",
-            shapes::default_scene(1.0),
-            1.0 / 1024.0,
-            default_light,
-            0.15,
-        ),
-        (
-            "glass",
-            shapes::glass_scene(1.0),
-            1.0 / 1024.0,
-            default_light,
-            0.4,
-        ),
-        (
-            "default",
-            shapes::default_scene(1.0),
-            1.0 / 1024.0,
-            1.0 / 1024.0,
-            0.25,
-        ),
-        (
-            "glass",
-            shapes::glass_scene(1.0),
-            1.0 / 1024.0,
-            1.0 / 1024.0,
-            0.6,
-        ),
-        ("diffuse", shapes::diffuse_scene(1.0), 0.25, 0.25, 0.05),
+    // The glass scene also at ε = 0 (depth 6): the light ε does not depend on ε.
+    let (d, g, m) = (
+        shapes::default_scene as fn(f32) -> (ListScene, Camera),
+        shapes::glass_scene as fn(f32) -> (ListScene, Camera),
+        shapes::diffuse_scene as fn(f32) -> (ListScene, Camera),
+    );
+    let eps = 1.0 / 1024.0;
+    for (name, make, epsilon, max_depth, light, min_saved) in [
+        ("default", d, eps, 12, default_light, 0.15),
+        ("glass", g, eps, 12, default_light, 0.4),
+        ("glass, ε = 0", g, 0.0, 6, default_light, 0.4),
+        ("default", d, eps, 12, eps, 0.25),
+        ("glass", g, eps, 12, eps, 0.6),
+        ("diffuse", m, 0.25, 12, 0.25, 0.05),
     ] {
+        let (scene, cam) = make(1.0);
         let base = Settings {
             epsilon,
+            max_depth,
             ..Settings::default()
         };
         let (full, cut) = every_light_and_cut(base, light);

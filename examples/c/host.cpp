@@ -400,7 +400,7 @@ void settings_and_tracers() {
     hall_settings settings;
     CHECK(hall_settings_init(&settings, sizeof settings) == HALL_STATUS_OK);
     CHECK(settings.size == sizeof(hall_settings));
-    CHECK(settings.bands == 12 && settings.light_epsilon == 1.0f / 16777216.0f);
+    CHECK(settings.bands == 12 && settings.light_epsilon == HALL_DEFAULT_LIGHT_EPSILON);
     // The older layout, for hosts built against hall.h 0.3, still traces.
     hall_settings_0_3 old = hall_settings_default();
     CHECK(old.size == HALL_SETTINGS_SIZE_0_3 && old.max_depth == settings.max_depth);

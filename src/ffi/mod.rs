@@ -502,6 +502,11 @@ mod tests {
             ("HALL_MIN_WAVELENGTH_NM", crate::spectral::MIN_WAVELENGTH_NM),
             ("HALL_MAX_WAVELENGTH_NM", crate::spectral::MAX_WAVELENGTH_NM),
             ("HALL_MAX_BANDS", crate::spectral::MAX_BANDS as f32),
+            ("HALL_DEFAULT_BANDS", crate::settings::DEFAULT_BANDS as f32),
+            (
+                "HALL_DEFAULT_LIGHT_EPSILON",
+                crate::settings::DEFAULT_LIGHT_EPSILON,
+            ),
         ] {
             assert_eq!(value(name), v, "{name}");
         }

@@ -83,10 +83,12 @@ pub struct hall_settings {
     pub bands: u32,
     /// The light ε (≥ 0, finite): at each hit, a light whose weight (what it could add, as a
     /// fraction of its intensity, times the path weight) is below it gets no shadow ray and adds
-    /// nothing there (counted in `hall_counters.cut_by_epsilon`). 2⁻²⁴ by default, which skips
-    /// only lights below the resolution of an f32 of their own intensity; 0 casts a shadow ray
-    /// for every light that adds anything; `epsilon` cuts shadow rays as ε cuts branches.
-    /// Added in hall.h 0.4 with `bands`: an older header's `size` gets the default.
+    /// nothing there (counted in `hall_counters.cut_by_epsilon`). `HALL_DEFAULT_LIGHT_EPSILON`
+    /// (2⁻²⁴) by default, which skips only lights below the resolution of an f32 of their own
+    /// intensity; 0 casts a shadow ray for every light that adds anything (note that a zeroed
+    /// struct with `size` set means 0 here: fill it with `hall_settings_init`); a value equal
+    /// to `epsilon` cuts shadow rays as ε cuts branches. Added in hall.h 0.4 with `bands`: an
+    /// older header's `size` gets the default.
     pub light_epsilon: f32,
 }
 
@@ -107,13 +109,13 @@ pub struct hall_counters {
     pub transmission: u64,
     /// Tree nodes (rays that hit and were shaded).
     pub nodes: u64,
-    /// Branches cut by ε.
+    /// Branches cut by ε, and lights given no shadow ray by the light ε.
     pub cut_by_epsilon: u64,
     /// Branches cut by the depth limit.
     pub cut_by_depth: u64,
     /// Branches cut by the ray budget.
     pub cut_by_budget: u64,
-    /// Sum of the weights of cut branches.
+    /// Sum of the weights of cut branches and cut lights.
     pub cut_weight: f64,
     /// Deepest level of any ray cast.
     pub deepest: u32,

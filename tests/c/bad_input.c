@@ -1442,8 +1442,9 @@ static void tracers(void) {
     st.outside_attenuation.kind = 3;
     EXPECT_UNTOUCHED(t, err, hall_tracer_new(&st, &t, &err), HALL_STATUS_INVALID_ARGUMENT,
                      HALL_DETAIL_SETTINGS_VALUE);
-    /* The light epsilon defaults to 2^-24. */
-    CHECK(def.light_epsilon == 1.0f / 16777216.0f);
+    /* The light epsilon defaults to 2^-24, and the bands to 12. */
+    CHECK(def.light_epsilon == HALL_DEFAULT_LIGHT_EPSILON && HALL_DEFAULT_LIGHT_EPSILON == 1.0f / 16777216.0f);
+    CHECK(def.bands == HALL_DEFAULT_BANDS);
 
     /* Bad numbers. */
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
