@@ -1797,9 +1797,15 @@ fn an_old_layout_tracer_gets_the_default_light_epsilon() {
         hall_rgb::default(),
     );
     let cs = new_scene(&d).2.unwrap();
+    // The settings as a raw pointer: the 0.3 struct is smaller than `hall_settings`, so no
+    // `&hall_settings` may point at it (Miri rejects one that does).
     let shadow = |settings: *const hall_settings| {
+        let mut t = ptr::null_mut();
+        let mut e = hall_error::default();
         // SAFETY: `settings` points to a live struct of at least its `size` bytes.
-        let t = new_tracer(Some(unsafe { &*settings })).2.unwrap();
+        let st = unsafe { hall_tracer_new(settings, &mut t, &mut e) };
+        assert_eq!(st, hall_status::Ok, "{e:?}");
+        let t = CTracer(t);
         let (st, _, out) = trace_batch(&t, &cs, &rays, hall_trace_result::default());
         assert_eq!(st, hall_status::Ok);
         out.iter().map(|r| r.counters.shadow).sum::<u64>()
