@@ -4,8 +4,9 @@
 //! queries and occlusion queries for shadow rays. [`Tracer`] evaluates the tree of one ray:
 //! at each hit a shadow ray per light that can show, the reflected ray and the transmitted
 //! ray, each weighted by its coefficient and Fresnel factor and attenuated over its length; it
-//! stops at a maximum depth or when a branch's weight falls below ε. The shading step is the [`Shader`] trait:
-//! [`HallShader`] is the default, [`PhongShader`] Phong highlights in Whitted's tree.
+//! stops at a maximum depth or when a branch's weight falls below ε. The shading step is the
+//! [`Shader`] trait: [`HallShader`] is the default, [`PhongShader`] Phong highlights in
+//! Whitted's tree.
 //!
 //! **Depth.** The primary ray is depth 0; a ray spawned at a hit of a depth-d ray has depth
 //! d + 1 and is traced only while d + 1 ≤ `max_depth`. No setting can exceed
