@@ -19,8 +19,9 @@
 //! branch returns the [`Bottom`] answer instead. Each cut branch loses at most its weight times
 //! the largest radiance a branch can return in the scene, L_max, so a tree cut at ε differs from
 //! the full tree by at most the sum of the cut weights times L_max; [`Counters::cut_weight`]
-//! reports that sum, and each term of it is below ε (or, for a light, below the light ε). When every material conserves energy
-//! (kdr + ksr ≤ 1, kst ≤ 1, colors ≤ 1, reflected plus transmitted weight ≤ 1), one node adds at
+//! reports that sum, and each term of it is below ε (or, for a light, below the light ε).
+//! When every material conserves energy (kdr + ksr ≤ 1, kst ≤ 1, colors ≤ 1, reflected plus
+//! transmitted weight ≤ 1), one node adds at
 //! most L_local = Σj Ilj + Ia (largest channels) and passes on at most what its children return,
 //! so over at most `max_depth + 1` levels ending in the background,
 //! L_max ≤ (max_depth + 1) · L_local + max background. `tests/trace.rs` checks this bound pixel by
