@@ -18,7 +18,7 @@ use core::mem::offset_of;
 use core::ptr::{self, NonNull};
 use hall::ffi::*;
 use hall::scene::occlusion_by_closest_hit;
-use hall::shapes::{self, ListScene};
+use hall::shapes::{self, Camera, ListScene};
 use hall::{
     Attenuation, Bottom, Falloff, Fresnel, HallShader, Hit, Light, Lights, Material, Materials,
     Medium, Offset, PhongShader, Problem, Ray, RayKind, Rgb, Scene, Settings, SpecularLobe, Trace,
@@ -1611,7 +1611,30 @@ struct Recording<'a> {
     seen: core::cell::RefCell<Vec<Query>>,
 }
 
-impl Recording<'_> {
+impl<'a> Recording<'a> {
+    fn new(scene: &'a ListScene) -> Self {
+        Self {
+            scene,
+            primary: Cell::new(0),
+            seen: Default::default(),
+        }
+    }
+
+    /// The C description of a scene whose callbacks record into `self` (which must outlive the
+    /// scene made from it), with `mats` and `lights` as its tables.
+    fn desc(&self, mats: &[hall_material], lights: &[hall_light]) -> hall_scene_desc {
+        desc(
+            self as *const Recording as *mut c_void,
+            Some(rec_intersect),
+            Some(rec_occlusion),
+            None,
+            mats,
+            lights,
+            self.scene.ambient.into(),
+            hall_rgb::default(),
+        )
+    }
+
     fn record(&self, primary: u32, r: &Ray, occlusion: bool) {
         self.seen.borrow_mut().push((
             primary,
@@ -1687,56 +1710,50 @@ impl Scene for Recording<'_> {
     }
 }
 
+/// The primary rays of a `w` × `h` grid of pixel centres, and the scene's material and light
+/// tables as C hands them to `hall_scene_new`.
+fn c_rays_and_tables(
+    scene: &ListScene,
+    cam: &Camera,
+    (w, h): (u32, u32),
+) -> (Vec<hall_ray>, Vec<hall_material>, Vec<hall_light>) {
+    let rays = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+            primary(o, d)
+        })
+        .collect();
+    let mats = scene
+        .materials
+        .as_slice()
+        .iter()
+        .map(hall_material::from)
+        .collect();
+    let lights = scene
+        .lights
+        .as_slice()
+        .iter()
+        .map(hall_light::from)
+        .collect();
+    (rays, mats, lights)
+}
+
 /// The callbacks see the rays the Rust scene sees, in the same order, bit for bit, with their
 /// kind, depth, `t_max` and (in a batch) the index of their primary ray.
 #[test]
 fn callbacks_see_the_rays_rust_scenes_see() {
     for (scene, cam) in [shapes::default_scene(1.0), shapes::glass_scene(1.0)] {
         // Under Miri the fewest pixels whose trees reach the default scene's glass.
-        let (w, h) = if cfg!(miri) { (4, 3) } else { (16, 12) };
-        let rays: Vec<hall_ray> = (0..h)
-            .flat_map(|y| (0..w).map(move |x| (x, y)))
-            .map(|(x, y)| {
-                let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
-                primary(o, d)
-            })
-            .collect();
-        let mats: Vec<hall_material> = scene
-            .materials
-            .as_slice()
-            .iter()
-            .map(hall_material::from)
-            .collect();
-        let lights: Vec<hall_light> = scene
-            .lights
-            .as_slice()
-            .iter()
-            .map(hall_light::from)
-            .collect();
-        let c = Recording {
-            scene: &scene,
-            primary: Cell::new(0),
-            seen: Default::default(),
-        };
-        let d = desc(
-            &c as *const Recording as *mut c_void,
-            Some(rec_intersect),
-            Some(rec_occlusion),
-            None,
-            &mats,
-            &lights,
-            scene.ambient.into(),
-            hall_rgb::default(),
-        );
+        let size = if cfg!(miri) { (4, 3) } else { (16, 12) };
+        let (rays, mats, lights) = c_rays_and_tables(&scene, &cam, size);
+        let c = Recording::new(&scene);
+        let d = c.desc(&mats, &lights);
         let cs = new_scene(&d).2.unwrap();
         let ct = new_tracer(None).2.unwrap();
         let (st, _, _) = trace_batch(&ct, &cs, &rays, hall_trace_result::default());
         assert_eq!(st, hall_status::Ok);
-        let rust = Recording {
-            scene: &scene,
-            primary: Cell::new(0),
-            seen: Default::default(),
-        };
+        let rust = Recording::new(&scene);
         let tracer = Tracer::new(Settings::default()).unwrap();
         for (i, r) in rays.iter().enumerate() {
             rust.primary.set(i as u32);
@@ -1761,41 +1778,10 @@ fn callbacks_see_the_rays_rust_scenes_see() {
 #[test]
 fn an_old_layout_tracer_gets_the_default_light_epsilon() {
     let (scene, cam) = shapes::glass_scene(1.0);
-    let (w, h) = if cfg!(miri) { (4, 3) } else { (16, 12) };
-    let rays: Vec<hall_ray> = (0..h)
-        .flat_map(|y| (0..w).map(move |x| (x, y)))
-        .map(|(x, y)| {
-            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
-            primary(o, d)
-        })
-        .collect();
-    let mats: Vec<hall_material> = scene
-        .materials
-        .as_slice()
-        .iter()
-        .map(hall_material::from)
-        .collect();
-    let lights: Vec<hall_light> = scene
-        .lights
-        .as_slice()
-        .iter()
-        .map(hall_light::from)
-        .collect();
-    let rec = Recording {
-        scene: &scene,
-        primary: Cell::new(0),
-        seen: Default::default(),
-    };
-    let d = desc(
-        &rec as *const Recording as *mut c_void,
-        Some(rec_intersect),
-        Some(rec_occlusion),
-        None,
-        &mats,
-        &lights,
-        scene.ambient.into(),
-        hall_rgb::default(),
-    );
+    let size = if cfg!(miri) { (4, 3) } else { (16, 12) };
+    let (rays, mats, lights) = c_rays_and_tables(&scene, &cam, size);
+    let rec = Recording::new(&scene);
+    let d = rec.desc(&mats, &lights);
     let cs = new_scene(&d).2.unwrap();
     // The settings as a raw pointer: the 0.3 struct is smaller than `hall_settings`, so no
     // `&hall_settings` may point at it (Miri rejects one that does).
