@@ -134,7 +134,15 @@ impl Light {
                 });
             }
         }
-        self.sample_rare(p)
+        // Rebuilt from its fields, so both paths meet in registers: merged as a pointer to
+        // either path's struct, the sample was copied through memory, with loads wider than
+        // the stores that wrote it (a store-forwarding stall on every light).
+        let s = self.sample_rare(p)?;
+        Some(LightSample {
+            l: s.l,
+            distance: s.distance,
+            intensity: s.intensity,
+        })
     }
 
     /// [`Light::sample`] for what its inline case leaves: a point light whose |d|² overflowed
