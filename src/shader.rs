@@ -31,6 +31,24 @@ pub trait Shader: Sync {
         let t = self.light_terms(m, g, light);
         (t.specular_reflection + t.specular_transmission) + t.diffuse
     }
+    /// Returns [`Shader::light_color`], bit for bit, or `None` when the shader can tell, more
+    /// cheaply than by shading, that the light's color c here is below `floor` relative to its
+    /// intensity I: max_c(c) < `floor` · max_c(I). `floor` is positive and finite when the
+    /// tracer asks (its light ε over the path weight's largest channel: the light would be cut
+    /// at that floor); a shader that answers `None` must be sure of it, since the tracer then
+    /// cuts the light unshaded. Returning the color for a light below `floor` is always
+    /// correct (the tracer then cuts it by its own test), and is what the default does.
+    #[inline]
+    fn light_color_above(
+        &self,
+        m: &Material,
+        g: &ShadingGeometry,
+        light: &LightSample,
+        floor: f32,
+    ) -> Option<Rgb> {
+        let _ = floor;
+        Some(self.light_color(m, g, light))
+    }
     /// Returns `true` when, for material `m`, this shader's light terms are the diffuse term
     /// alone, at every point and for every light: zero for a light with N·L ≤ 0, and for a
     /// light with N·L > 0 zero highlights and a diffuse term equal to
@@ -115,6 +133,29 @@ impl Shader for HallShader {
             PowerMethod::Powf => shading::light_color_with(m, g, light, PowerMethod::Powf),
             PowerMethod::Integer => shading::light_color_with(m, g, light, PowerMethod::Integer),
             PowerMethod::Schlick => shading::light_color_with(m, g, light, PowerMethod::Schlick),
+        }
+    }
+    /// [`shading::light_color_above_with`]: a highlight-only light whose lobe alone puts it
+    /// below `floor` is cut before the power and the Fresnel factor (with the exact powers
+    /// only; [`PowerMethod::Schlick`] shades every light).
+    #[inline]
+    fn light_color_above(
+        &self,
+        m: &Material,
+        g: &ShadingGeometry,
+        light: &LightSample,
+        floor: f32,
+    ) -> Option<Rgb> {
+        match self.power {
+            PowerMethod::Powf => {
+                shading::light_color_above_with(m, g, light, PowerMethod::Powf, floor)
+            }
+            PowerMethod::Integer => {
+                shading::light_color_above_with(m, g, light, PowerMethod::Integer, floor)
+            }
+            PowerMethod::Schlick => {
+                Some(shading::light_color_with(m, g, light, PowerMethod::Schlick))
+            }
         }
     }
     #[inline]

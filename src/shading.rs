@@ -295,12 +295,21 @@ pub fn specular_power_with(x: f32, n: f32, method: PowerMethod) -> f32 {
 /// Returns the reflected-highlight lobe of `m` for a light in direction `l` on the viewer's
 /// side: (N·H)^n or Phong's (R·V)^n, clamped at 0. The second value is the cosine L·H at which
 /// Fsr is evaluated (for both lobes, as in Hall's code).
+///
+/// With `beyond` finite, a lobe with n·(1 − x) above it comes back as [`CUT`] instead
+/// ([`power_or_cut`]); [`f32::INFINITY`] gives the lobe always.
 #[inline]
-fn reflection_lobe(m: &Material, g: &ShadingGeometry, l: Vec3, p: PowerMethod) -> (f32, f32) {
+fn reflection_lobe(
+    m: &Material,
+    g: &ShadingGeometry,
+    l: Vec3,
+    p: PowerMethod,
+    beyond: f32,
+) -> (f32, f32) {
     match m.specular_lobe {
         SpecularLobe::HalfVector => {
             let h = half_vector(g.v, l);
-            (specular_power_with(g.n.dot(h), m.n, p), l.dot(h))
+            (power_or_cut(g.n.dot(h), m.n, p, beyond), l.dot(h))
         }
         SpecularLobe::Phong => {
             let r = reflect(l, g.n);
@@ -310,7 +319,7 @@ fn reflection_lobe(m: &Material, g: &ShadingGeometry, l: Vec3, p: PowerMethod) -
             } else {
                 1.0
             };
-            (specular_power_with(r.dot(g.v), m.n, p), cos_f)
+            (power_or_cut(r.dot(g.v), m.n, p, beyond), cos_f)
         }
     }
 }
@@ -318,21 +327,23 @@ fn reflection_lobe(m: &Material, g: &ShadingGeometry, l: Vec3, p: PowerMethod) -
 /// Returns the transmitted-highlight lobe of `m` for a light in direction `l` on the far side,
 /// and the cosine at which Fst is evaluated (L·H'; for the Phong-like lobe, which has no facet,
 /// |N·L|, which equals L·H' at the lobe's peak), or `None` when there is no transmitted highlight.
+/// `beyond` as for [`reflection_lobe`].
 #[inline]
 fn transmission_lobe(
     m: &Material,
     g: &ShadingGeometry,
     l: Vec3,
     p: PowerMethod,
+    beyond: f32,
 ) -> Option<(f32, f32)> {
     match m.transmission_lobe {
         TransmissionLobe::HalfVector => {
             let h = transmission_half_vector(g.v, l, g.eta_v, g.eta_t)?;
-            Some((specular_power_with(-g.n.dot(h), m.n_t, p), l.dot(h)))
+            Some((power_or_cut(-g.n.dot(h), m.n_t, p, beyond), l.dot(h)))
         }
         TransmissionLobe::Phong => {
             let t = refract(g.v, g.n, g.eta_v, g.eta_t)?;
-            Some((specular_power_with(t.dot(l), m.n_t, p), -g.n.dot(l)))
+            Some((power_or_cut(t.dot(l), m.n_t, p, beyond), -g.n.dot(l)))
         }
     }
 }
@@ -355,32 +366,115 @@ pub fn light_terms_with(
     light: &LightSample,
     power: PowerMethod,
 ) -> LightTerms {
+    // A floor of 0 cuts nothing: the compiler drops the cut's code.
+    light_terms_or_cut(m, g, light, power, 0.0).unwrap_or_default()
+}
+
+/// [`light_terms_with`], or `None` when the light's only term is a highlight and its lobe alone
+/// shows that the light's color c is below `floor` relative to its intensity I,
+/// max_c(c) < `floor` · max_c(I), without evaluating the power or the Fresnel factor. A
+/// `floor` of 0 (or one that is not a positive normal float) cuts nothing.
+///
+/// The highlight is k·F·x^n per channel of I, with k = ksr (or kst), F ≤ [`fresnel_bound`],
+/// and x^n ≤ e^(−n(1−x)) (from ln x ≤ x − 1), so a lobe with n·(1 − x) beyond
+/// [`cut_beyond`]`(k·F bound, floor)` puts the light below half the floor. Only the exact
+/// powers ([`PowerMethod::Powf`], [`PowerMethod::Integer`]) are bounded that way, and only
+/// lights whose color is the highlight alone: on the far side, or on the viewer's side of a
+/// material with no diffuse term.
+#[inline(always)]
+fn light_terms_or_cut(
+    m: &Material,
+    g: &ShadingGeometry,
+    light: &LightSample,
+    power: PowerMethod,
+    floor: f32,
+) -> Option<LightTerms> {
     let mut out = LightTerms::default();
     if light.intensity.is_black() {
-        return out;
+        return Some(out);
     }
+    let bounded = !matches!(power, PowerMethod::Schlick);
     let n_dot_l = g.n.dot(light.l);
     if n_dot_l > 0.0 {
         if m.diffuse() {
             out.diffuse = lambert(m, light.intensity, n_dot_l);
         }
         if m.reflects() {
-            let (lobe, cos_f) = reflection_lobe(m, g, light.l, power);
+            let beyond = if bounded && !m.diffuse() {
+                cut_beyond(m.ksr * fresnel_bound(&m.fsr), floor)
+            } else {
+                f32::INFINITY
+            };
+            let (lobe, cos_f) = reflection_lobe(m, g, light.l, power, beyond);
+            if lobe == CUT {
+                return None;
+            }
             if lobe > 0.0 {
                 let f = m.fsr.reflectance(cos_f, g.eta_v, g.eta_t);
                 out.specular_reflection = light.intensity.mul_nn(f).scale_nn(m.ksr * lobe);
             }
         }
-    } else if n_dot_l < 0.0
-        && m.transmits()
-        && let Some((lobe, cos_f)) = transmission_lobe(m, g, light.l, power)
-        && lobe > 0.0
-    {
-        // The light travels from its side (eta_t) toward the viewer's (eta_v).
-        let f = m.fst.transmittance(cos_f, g.eta_t, g.eta_v);
-        out.specular_transmission = light.intensity.mul_nn(f).scale_nn(m.kst * lobe);
+    } else if n_dot_l < 0.0 && m.transmits() {
+        let beyond = if bounded {
+            cut_beyond(m.kst * fresnel_bound(&m.fst), floor)
+        } else {
+            f32::INFINITY
+        };
+        if let Some((lobe, cos_f)) = transmission_lobe(m, g, light.l, power, beyond) {
+            if lobe == CUT {
+                return None;
+            }
+            if lobe > 0.0 {
+                // The light travels from its side (eta_t) toward the viewer's (eta_v).
+                let f = m.fst.transmittance(cos_f, g.eta_t, g.eta_v);
+                out.specular_transmission = light.intensity.mul_nn(f).scale_nn(m.kst * lobe);
+            }
+        }
     }
-    out
+    Some(out)
+}
+
+/// What [`power_or_cut`] returns for a cut lobe: no lobe value is negative.
+const CUT: f32 = -1.0;
+
+/// [`specular_power_with`], or [`CUT`] when n·(1 − x) (x clamped to \[0, 1\]) is above
+/// `beyond` and x^n is not certainly 0 (n·(1 − x) at most 110, where [`specular_power`] stops
+/// calling `powf`). x^n ≤ e^(−n(1−x)) for every x in \[0, 1\] and n > 0, and the flat lobe
+/// of n ≤ 0 (value 1) has n·(1 − x) ≤ 0, so a cut lobe is below e^(−`beyond`). NaN n·(1 − x)
+/// (n = ∞ at x = 1) is never cut.
+#[inline(always)]
+fn power_or_cut(x: f32, n: f32, method: PowerMethod, beyond: f32) -> f32 {
+    let d = n * (1.0 - x.max(0.0).min(1.0));
+    if d > beyond && !(d > POWF_ZERO_BEYOND) {
+        return CUT;
+    }
+    specular_power_with(x, n, method)
+}
+
+/// The n·(1 − x) beyond which a highlight k·F·x^n with k·F ≤ `kf` is below half of `floor`:
+/// ln 2 · (e(kf) + 2 − e(floor)), with e(v) the binary exponent of v (log₂ v lies in
+/// \[e(v), e(v) + 1)), so that e^(−n(1−x)) · kf < 2^(e(floor) − 1) ≤ floor / 2. The spare
+/// factor 2 covers the roundings of the shaded color and of the weight the tracer compares
+/// with its light ε. [`f32::INFINITY`] (no cut) unless both are positive normal floats.
+#[inline(always)]
+fn cut_beyond(kf: f32, floor: f32) -> f32 {
+    let normal = |v: f32| (f32::MIN_POSITIVE..=f32::MAX).contains(&v);
+    if !(normal(kf) && normal(floor)) {
+        return f32::INFINITY;
+    }
+    // The biased exponents: the bias cancels in the difference.
+    let e = |v: f32| (v.to_bits() >> 23) as i32;
+    std::f32::consts::LN_2 * (e(kf) + 2 - e(floor)) as f32
+}
+
+/// An upper bound of every channel of `f` at every angle: a constant's largest channel, 1 for
+/// the formulas (each is clamped to \[0, 1\], and so is the transmittance 1 − F).
+#[inline(always)]
+fn fresnel_bound(f: &Fresnel) -> f32 {
+    match f {
+        Fresnel::Constant(c) => c.max_channel(),
+        _ => 1.0,
+    }
 }
 
 /// Returns one light's color at a point: the sum of [`light_terms_with`]'s three terms,
@@ -402,6 +496,37 @@ pub fn light_color_with(
     } else {
         t.specular_transmission
     }
+}
+
+/// [`light_color_with`], or `None` when the light's color c is certainly below `floor`
+/// relative to its intensity I, max_c(c) < `floor` · max_c(I), and the cheaper bound shows it
+/// before the power and the Fresnel factor are evaluated (the tracer's light ε then cuts the
+/// light without shading it: [`crate::Shader::light_color_above`]).
+///
+/// Where the bound applies: a light whose only term is a highlight (on the far side, or on the
+/// viewer's side of a material with no diffuse term), with an exact power
+/// ([`PowerMethod::Powf`] or [`PowerMethod::Integer`]), and whose lobe has n·(1 − x) beyond
+/// ln 2 · (e(k·F̂) + 2 − e(`floor`)), e(v) the binary exponent of v, k the highlight's
+/// coefficient and F̂ a bound of its Fresnel factor (a constant's largest channel, 1 for the
+/// formulas). Such a light's color is below half of `floor` · max_c(I), since
+/// x^n ≤ e^(−n(1−x)). Elsewhere the light is shaded and returned, as [`light_color_with`]
+/// returns it, bit for bit, whether it is below `floor` or not: `None` is a saving, never a
+/// different answer. A `floor` of 0, negative, NaN, infinite or subnormal cuts nothing.
+#[inline]
+#[must_use]
+pub fn light_color_above_with(
+    m: &Material,
+    g: &ShadingGeometry,
+    light: &LightSample,
+    power: PowerMethod,
+    floor: f32,
+) -> Option<Rgb> {
+    let t = light_terms_or_cut(m, g, light, power, floor)?;
+    Some(if g.n.dot(light.l) > 0.0 {
+        t.specular_reflection.add_nn(t.diffuse)
+    } else {
+        t.specular_transmission
+    })
 }
 
 /// kdr · Il · Fdr · min(N·L, 1) for a light with `n_dot_l` = N·L > 0: one light's diffuse term.
@@ -457,7 +582,7 @@ pub fn specular_reflection_from_lights_with(
     let mut sum = Rgb::BLACK;
     for s in lights {
         if g.n.dot(s.l) > 0.0 && !s.intensity.is_black() {
-            let (lobe, cos_f) = reflection_lobe(m, g, s.l, power);
+            let (lobe, cos_f) = reflection_lobe(m, g, s.l, power, f32::INFINITY);
             if lobe > 0.0 {
                 sum += s.intensity * m.fsr.reflectance(cos_f, g.eta_v, g.eta_t) * lobe;
             }
@@ -492,7 +617,7 @@ pub fn specular_transmission_from_lights_with(
     for s in lights {
         if g.n.dot(s.l) < 0.0
             && !s.intensity.is_black()
-            && let Some((lobe, cos_f)) = transmission_lobe(m, g, s.l, power)
+            && let Some((lobe, cos_f)) = transmission_lobe(m, g, s.l, power, f32::INFINITY)
             && lobe > 0.0
         {
             sum += s.intensity * m.fst.transmittance(cos_f, g.eta_t, g.eta_v) * lobe;

@@ -865,6 +865,14 @@ impl<Sh: Shader> Tracer<Sh> {
             }
             return color;
         }
+        // The floor below which the shader may cut a light unshaded: a light's weight is at
+        // most max(w) · max_c(c) / max_c(I), so a color below the light ε over max(w) is below
+        // the light ε ([`Shader::light_color_above`]). 0 (no such cut) with the cut off.
+        let floor = if cut {
+            self.settings.light_epsilon / w.max_channel()
+        } else {
+            0.0
+        };
         for light in ctx.scene.lights().as_slice() {
             // The material's fields are read where the loop needs them: without this opaque
             // copy of the reference the compiler loads some forty of them before the loop and
@@ -883,6 +891,13 @@ impl<Sh: Shader> Tracer<Sh> {
             // Through a dispersive interface, the transmitted highlight is the bands' sum, each
             // with its own indices (both traces take this path, so they agree bit for bit).
             let spectral = nl < 0.0 && Self::splits(ctx, m, f, node);
+            // The full trace asks the shader too, so that both traces cut the same lights and
+            // count the same (not through a split, whose bands have their own indices).
+            if B::ON && cut && !spectral && self.shader.light_color_above(m, g, &s, floor).is_none()
+            {
+                self.light_cut_unshaded(acc);
+                continue;
+            }
             let lt = if B::ON || spectral {
                 let mut lt = self.shader.light_terms(m, g, &s);
                 if spectral {
@@ -894,8 +909,11 @@ impl<Sh: Shader> Tracer<Sh> {
             };
             let sum = if B::ON || spectral {
                 (lt.specular_reflection + lt.specular_transmission) + lt.diffuse
+            } else if let Some(c) = self.shader.light_color_above(m, g, &s, floor) {
+                c
             } else {
-                self.shader.light_color(m, g, &s)
+                self.light_cut_unshaded(acc);
+                continue;
             };
             if sum.is_black() || (cut && self.light_below_epsilon(w, sum, &s, acc)) {
                 continue;
@@ -940,6 +958,15 @@ impl<Sh: Shader> Tracer<Sh> {
             return true;
         }
         false
+    }
+
+    /// Counts a light the shader cut unshaded ([`Shader::light_color_above`]) as cut by the
+    /// light ε, with the light ε as its weight: its weight is below that, by the shader's
+    /// promise, so the bound on what cutting loses still holds.
+    #[cold]
+    fn light_cut_unshaded<B: Breakdown>(&self, acc: &mut Acc<B>) {
+        acc.counters.cut_by_epsilon += 1;
+        acc.counters.cut_weight += f64::from(self.settings.light_epsilon);
     }
 
     /// The transmittance toward the light of sample `s` from the hit of frame `f`, or `None`

@@ -637,6 +637,58 @@ proptest! {
         }
     }
 
+    /// `light_color_above_with` is `light_color_with`, bit for bit, or `None`, and `None` only
+    /// for a light that is below half the floor: a light whose only term is a highlight (on the
+    /// far side, or on the viewer's side of a material with no diffuse term), with an exact
+    /// power, a positive normal floor, and a color whose largest channel is below half of
+    /// `floor` times the light's largest channel (checked in f64). Materials within the physical
+    /// bounds and with highlight coefficients four times too large (k·F up to 4), floors from
+    /// 1e-37 to 1000 and the degenerate ones (0, negative, NaN, ∞, subnormal, `f32::MAX`).
+    #[test]
+    fn light_color_above_is_the_light_color_or_below_half_the_floor(
+        (g, l) in geometry_and_light(),
+        m in bounded_material(),
+        no_diffuse in any::<bool>(),
+        boost in prop_oneof![Just(1.0f32), Just(4.0f32)],
+        i in prop_oneof![4 => intensity(), 1 => Just(Rgb::BLACK)],
+        floor in prop_oneof![
+            4 => (-37.0f32..3.0).prop_map(|e| 10f32.powf(e)),
+            1 => prop_oneof![
+                Just(0.0f32),
+                Just(-1.0f32),
+                Just(f32::NAN),
+                Just(f32::INFINITY),
+                Just(1e-40f32),
+                Just(f32::MAX),
+            ],
+        ],
+    ) {
+        let bits = |c: Rgb| c.to_array().map(f32::to_bits);
+        let mut m = m;
+        if no_diffuse {
+            m.kdr = 0.0;
+        }
+        m.ksr *= boost;
+        m.kst *= boost;
+        let s = sample(l, i);
+        for p in [PowerMethod::Powf, PowerMethod::Integer, PowerMethod::Schlick] {
+            let exact = shading::light_color_with(&m, &g, &s, p);
+            match shading::light_color_above_with(&m, &g, &s, p, floor) {
+                Some(c) => prop_assert_eq!(bits(c), bits(exact), "{:?}", p),
+                None => {
+                    prop_assert!(p != PowerMethod::Schlick);
+                    prop_assert!((f32::MIN_POSITIVE..=f32::MAX).contains(&floor));
+                    prop_assert!(g.n.dot(l) < 0.0 || !m.diffuse());
+                    let half = 0.5 * f64::from(floor) * f64::from(i.max_channel());
+                    prop_assert!(
+                        f64::from(exact.max_channel()) < half,
+                        "{:?}: {:?} cut at floor {:e}", p, exact, floor
+                    );
+                }
+            }
+        }
+    }
+
     /// Every Fresnel choice gives a reflectance and a transmittance in [0, 1] at every cosine
     /// and index pair.
     #[test]
@@ -850,4 +902,78 @@ fn float_ranges_off_the_sampler_grid_do_not_panic() {
     }
     // The clamp path, the one that used to panic, was taken.
     assert!(clamped > 0);
+}
+
+/// Where `light_color_above_with` cuts: the tail of a sharp highlight, and not its core, not a
+/// tail that is exactly 0 (that is a black light, not a cut), and not a light that also has a
+/// diffuse term, with Schlick's power or a zero floor. A mirror-like material (kdr 0, ksr 1,
+/// constant Fsr 0.9, n = 3000) seen along its normal, with the light placed so that
+/// N·H = 1 − d/n, at floor 2⁻²⁴ (the bound's cut starts at d = 25 ln 2 ≈ 17.3); and a glass
+/// seen from outside, with lights swept across the far side.
+#[test]
+fn light_color_above_cuts_a_sharp_highlights_tail_only() {
+    let floor = hall::settings::DEFAULT_LIGHT_EPSILON;
+    let mirror = Material {
+        kdr: 0.0,
+        ksr: 1.0,
+        kst: 0.0,
+        fsr: Fresnel::Constant(Rgb::splat(0.9)),
+        n: 3000.0,
+        specular_lobe: SpecularLobe::HalfVector,
+        ..Material::default()
+    };
+    let g = ShadingGeometry::facing(Vec3::Z, Vec3::Z, 1.0, 1.5);
+    // The light at twice the half vector's angle from N = V.
+    let light = |d: f32| {
+        let half = (1.0 - d / 3000.0).acos();
+        sample(
+            Vec3::new((2.0 * half).sin(), 0.0, (2.0 * half).cos()),
+            Rgb::splat(2.0),
+        )
+    };
+    let above = |m: &Material, d: f32, p: PowerMethod, floor: f32| {
+        shading::light_color_above_with(m, &g, &light(d), p, floor)
+    };
+    for p in [PowerMethod::Powf, PowerMethod::Integer] {
+        // The core of the highlight is shaded, the tail beyond e^-17 cut, up to where powf gives 0.
+        assert!(above(&mirror, 10.0, p, floor).is_some_and(|c| !c.is_black()));
+        for d in [20.0, 30.0, 60.0, 105.0] {
+            assert_eq!(above(&mirror, d, p, floor), None, "{p:?}, d = {d}");
+        }
+        assert_eq!(above(&mirror, 115.0, p, floor), Some(Rgb::BLACK));
+        // A floor that is no floor cuts nothing.
+        for f in [0.0, -1.0, f32::NAN, f32::INFINITY, 1e-40] {
+            let exact = shading::light_color_with(&mirror, &g, &light(30.0), p);
+            assert_eq!(above(&mirror, 30.0, p, f), Some(exact), "{p:?}, floor {f}");
+        }
+        // With a diffuse term the light's color is not the highlight alone.
+        let plastic = Material {
+            kdr: 0.5,
+            fdr: Rgb::WHITE,
+            ..mirror
+        };
+        assert!(above(&plastic, 30.0, p, floor).is_some());
+    }
+    assert!(above(&mirror, 30.0, PowerMethod::Schlick, floor).is_some());
+
+    // Glass from outside, lights on the far side: the transmitted lobe's tails are cut, each
+    // cut light below half the floor.
+    let glass = Material::glass();
+    let g = ShadingGeometry::facing(Vec3::new(0.3, 0.0, 1.0).normalize(), Vec3::Z, 1.0, 1.5);
+    let (mut cut, mut lit) = (0, 0);
+    for k in 0..2000 {
+        // Across the far side's half circle in the plane of V and N.
+        let a = (k as f32 / 2000.0 - 0.5) * std::f32::consts::PI;
+        let l = Vec3::new(a.sin(), 0.0, -a.cos());
+        let s = sample(l.normalize(), Rgb::splat(3.0));
+        let exact = shading::light_color_with(&glass, &g, &s, PowerMethod::Powf);
+        if shading::light_color_above_with(&glass, &g, &s, PowerMethod::Powf, floor).is_none() {
+            cut += 1;
+            assert!(f64::from(exact.max_channel()) < 0.5 * f64::from(floor) * 3.0);
+        } else if !exact.is_black() {
+            lit += 1;
+        }
+    }
+    // Both the tails (cut) and the core (shaded) of the transmitted highlight were met.
+    assert!(cut > 0 && lit > 0, "{cut} cut, {lit} lit");
 }

@@ -964,10 +964,13 @@ fn color_only_traces_are_the_full_traces_bit_for_bit() {
 /// (`fast_path`) or replaced by `false`, and the trait's default `diffuse_light_color` (the
 /// full light color): without the fast path every hit goes through the general light loop;
 /// with it, the loop gets what a host's shader that implements only `diffuse_only` gives.
+/// Its `light_color_above` is the shader's (`early_cut`) or the trait's default, which shades
+/// every light.
 #[derive(Clone, Copy)]
 struct Delegate<S> {
     shader: S,
     fast_path: bool,
+    early_cut: bool,
 }
 
 impl<S: hall::Shader> hall::Shader for Delegate<S> {
@@ -987,6 +990,19 @@ impl<S: hall::Shader> hall::Shader for Delegate<S> {
     ) -> Rgb {
         self.shader.light_color(m, g, light)
     }
+    fn light_color_above(
+        &self,
+        m: &Material,
+        g: &hall::ShadingGeometry,
+        light: &hall::LightSample,
+        floor: f32,
+    ) -> Option<Rgb> {
+        if self.early_cut {
+            self.shader.light_color_above(m, g, light, floor)
+        } else {
+            Some(self.shader.light_color(m, g, light))
+        }
+    }
     fn diffuse_only(&self, m: &Material) -> bool {
         self.fast_path && self.shader.diffuse_only(m)
     }
@@ -1001,6 +1017,105 @@ impl<S: hall::Shader> hall::Shader for Delegate<S> {
     }
     fn ray_weights(&self, m: &Material, g: &hall::ShadingGeometry) -> hall::shading::RayWeights {
         self.shader.ray_weights(m, g)
+    }
+}
+
+/// A light the shader cuts unshaded (`Shader::light_color_above`: the Hall shader's bound on a
+/// sharp highlight's tail) is a light the light ε would have cut after shading it: with and
+/// without the early cut, every pixel's color, terms and first hit are the same bit for bit,
+/// for both traces, and so are the tree and the shadow rays. Only the count of cut lights may
+/// grow (a tail that `powf` would have made exactly 0 is counted as cut rather than black), and
+/// the cut weight (each light cut unshaded adds the light ε, an upper bound of its weight). On the default and glass scenes, at the
+/// default light ε and a coarse one, for both exact powers, and with the cut off (light ε 0):
+/// then the counters agree too.
+#[test]
+fn lights_cut_unshaded_are_lights_the_light_epsilon_cuts() {
+    let bits = |c: Rgb| c.to_array().map(f32::to_bits);
+    let default_light = hall::settings::DEFAULT_LIGHT_EPSILON;
+    let (w, h) = (64, 48);
+    for (name, (scene, cam)) in [
+        ("default", shapes::default_scene(1.0)),
+        ("glass", shapes::glass_scene(1.0)),
+    ] {
+        for power in [hall::PowerMethod::Powf, hall::PowerMethod::Integer] {
+            for light_epsilon in [default_light, 1.0 / 1024.0, 0.0] {
+                let settings = Settings {
+                    light_epsilon,
+                    ..Settings::default()
+                };
+                let shader = hall::HallShader::with_power(power);
+                let tracer = |early_cut| {
+                    let d = Delegate {
+                        shader,
+                        fast_path: true,
+                        early_cut,
+                    };
+                    Tracer::with_shader(settings, d).unwrap()
+                };
+                let (early, late) = (tracer(true), tracer(false));
+                let (mut more_cuts, mut weight) = (0u64, 0f64);
+                for y in 0..h {
+                    for x in 0..w {
+                        let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+                        let at = format!("{name}, {power:?}, light ε {light_epsilon:e} ({x}, {y})");
+                        let (a, b) = (
+                            early.trace(&scene, o, d).unwrap(),
+                            late.trace(&scene, o, d).unwrap(),
+                        );
+                        assert_eq!(bits(a.color), bits(b.color), "{at}");
+                        assert_eq!(
+                            a.terms.to_array().map(bits),
+                            b.terms.to_array().map(bits),
+                            "{at}"
+                        );
+                        assert_eq!(
+                            a.first_hit.to_array().map(bits),
+                            b.first_hit.to_array().map(bits)
+                        );
+                        let c = early.trace_color(&scene, o, d).unwrap();
+                        assert_eq!(
+                            (bits(c.color), c.counters),
+                            (bits(a.color), a.counters),
+                            "{at}"
+                        );
+                        let (ca, cb) = (a.counters, b.counters);
+                        let same = hall::Counters {
+                            cut_by_epsilon: 0,
+                            cut_weight: 0.0,
+                            ..ca
+                        };
+                        assert_eq!(
+                            same,
+                            hall::Counters {
+                                cut_by_epsilon: 0,
+                                cut_weight: 0.0,
+                                ..cb
+                            },
+                            "{at}"
+                        );
+                        assert!(ca.cut_by_epsilon >= cb.cut_by_epsilon, "{at}");
+                        let extra = ca.cut_by_epsilon - cb.cut_by_epsilon;
+                        more_cuts += extra;
+                        weight += ca.cut_weight - cb.cut_weight;
+                        if light_epsilon == 0.0 {
+                            assert_eq!(ca, cb, "{at}: the cut is off");
+                        }
+                    }
+                }
+                // Each light cut unshaded adds the light ε to the cut weight, in place of its
+                // own weight (below the light ε) when the shaded path cut it too.
+                assert!(weight >= 0.0, "{name}: the cut weight fell by {weight:e}");
+                // And the shader did cut lights unshaded (some of them tails that were black).
+                assert_eq!(
+                    more_cuts > 0,
+                    light_epsilon > 0.0,
+                    "{name}, light ε {light_epsilon:e}"
+                );
+                println!(
+                    "{name}, {power:?}, light ε {light_epsilon:e}: {more_cuts} more lights counted as cut"
+                );
+            }
+        }
     }
 }
 
@@ -1019,7 +1134,16 @@ fn diffuse_only_matches_for<S: hall::Shader + Copy>(shader: S) {
     let bits = |c: Rgb| c.to_array().map(f32::to_bits);
     let fast = Tracer::with_shader(Settings::default(), shader).unwrap();
     let delegate = |fast_path| {
-        Tracer::with_shader(Settings::default(), Delegate { shader, fast_path }).unwrap()
+        let early_cut = true;
+        Tracer::with_shader(
+            Settings::default(),
+            Delegate {
+                shader,
+                fast_path,
+                early_cut,
+            },
+        )
+        .unwrap()
     };
     let (general, default_color) = (delegate(false), delegate(true));
     let (w, h) = (48, 36);
