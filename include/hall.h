@@ -876,7 +876,8 @@ typedef struct hall_counters {
   uint64_t cut_by_depth;
   // Branches cut by the ray budget.
   uint64_t cut_by_budget;
-  // Sum of the weights of cut branches and cut lights.
+  // Sum of the weights of cut branches and cut lights (for a light cut before it was
+  // shaded, the light ε: an upper bound of its weight).
   double cut_weight;
   // Deepest level of any ray cast.
   uint32_t deepest;

@@ -183,8 +183,10 @@ pub struct Counters {
     pub cut_by_depth: u64,
     /// Branches not traced because the primary ray's tree had used its ray budget.
     pub cut_by_budget: u64,
-    /// The sum over cut branches of their weight (largest channel): the color lost to cutting is
-    /// at most this times the largest radiance a branch can return.
+    /// The sum over cut branches of their weight (largest channel; for a light the shader cut
+    /// unshaded, [`Shader::light_color_above`](crate::Shader::light_color_above), the light ε,
+    /// an upper bound of its weight): the color lost to cutting is at most this times the
+    /// largest radiance a branch can return.
     pub cut_weight: f64,
     /// Transmitted branches split into wavelength bands at a dispersive interface (counted
     /// once a split is reached, whether or not a band survives ε, the depth limit or the

@@ -32,7 +32,13 @@
 //! light's unshadowed color c), is below [`Settings::light_epsilon`], by default 2⁻²⁴: below
 //! the resolution of an f32 of the light's own intensity. Such a light is counted as a cut
 //! branch, its weight goes into [`Counters::cut_weight`], and what it loses, at most its weight
-//! times its intensity, is within the same bound.
+//! times its intensity, is within the same bound. The shader is asked first
+//! ([`Shader::light_color_above`], with the light ε over the path weight's largest channel):
+//! the Hall shader bounds a highlight's lobe by e^(−n(1−x)) and so cuts the tails of sharp
+//! highlights before evaluating `powf` and Fresnel. It cuts only lights the test above would
+//! cut, so no color changes; such a light counts as cut with the light ε as its weight (an
+//! upper bound of it), and a tail that `powf` would have made exactly 0 counts as cut rather
+//! than black.
 //!
 //! **Media.** The tracer keeps the list of media a ray is inside (the outside medium at the
 //! bottom, air by default). A ray entering a transmissive surface adds the material's inside

@@ -115,7 +115,8 @@ pub struct hall_counters {
     pub cut_by_depth: u64,
     /// Branches cut by the ray budget.
     pub cut_by_budget: u64,
-    /// Sum of the weights of cut branches and cut lights.
+    /// Sum of the weights of cut branches and cut lights (for a light cut before it was
+    /// shaded, the light ε: an upper bound of its weight).
     pub cut_weight: f64,
     /// Deepest level of any ray cast.
     pub deepest: u32,
