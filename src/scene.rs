@@ -423,10 +423,16 @@ pub(crate) fn check_hit_in_place<'m>(
     // with unit normals); any failure takes the ordered path below, which names the first
     // failing check.
     let t = hit.t;
-    let pmax = hit.point.abs().max_element();
-    let scale = pmax
-        .max(ray.origin.abs().max_element() + t)
-        .min(MAX_COORDINATE);
+    let pmax = abs_max(hit.point);
+    let reach = abs_max(ray.origin) + t;
+    // Plain comparisons: the scale matters only when every check passes, and then neither
+    // operand is NaN.
+    let scale = if pmax > reach { pmax } else { reach };
+    let scale = if scale < MAX_COORDINATE {
+        scale
+    } else {
+        MAX_COORDINATE
+    };
     let unit = |n: Vec3| (n.length_squared() - 1.0).abs() <= 4.0 * f32::EPSILON;
     let material = materials.get(hit.material);
     // `t <= MAX`, not `t < ∞`: with `t > 0` that pair compiled to a classification of the
@@ -434,7 +440,7 @@ pub(crate) fn check_hit_in_place<'m>(
     let ok = (t > 0.0)
         & (t <= f32::MAX)
         & (t <= ray.t_max)
-        & in_range(hit.point)
+        & (pmax <= MAX_COORDINATE)
         & (hit.error >= 0.0)
         & (hit.error <= MAX_RELATIVE_ERROR * scale)
         & hit.diffuse.is_none_or(Rgb::is_finite_non_negative);
@@ -451,6 +457,17 @@ pub(crate) fn check_hit_in_place<'m>(
     let checked = check_hit_in_order(hit, ray, materials)?;
     *hit = checked.hit;
     Ok(checked.material)
+}
+
+/// The largest |coordinate| of `v`, compared on the bits of the absolute values: for floats
+/// that are not NaN their order is the values', and a NaN's bits lie above +∞'s, so
+/// `abs_max(v) <= MAX_COORDINATE` is [`in_range`]`(v)`. Each coordinate is read on its own (a
+/// host writes a hit's fields as it likes, and a wider load across two of its stores waits
+/// for both: a store-forwarding stall on every hit, with the example shapes).
+#[inline(always)]
+fn abs_max(v: Vec3) -> f32 {
+    let abs_bits = |c: f32| c.to_bits() & 0x7fff_ffff;
+    f32::from_bits(abs_bits(v.x).max(abs_bits(v.y)).max(abs_bits(v.z)))
 }
 
 /// Makes both normals of `hit` unit ([`unit_normal`]); `false` (and `hit` unchanged) when one
@@ -625,6 +642,44 @@ pub fn occlusion_by_closest_hit<S: Scene + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `abs_max` is the largest |coordinate| wherever no coordinate is NaN, and its range test
+    /// is `in_range` for every vector, NaNs of either sign and any payload included: every
+    /// combination of special and boundary values in each coordinate.
+    #[test]
+    fn abs_max_is_the_largest_magnitude_and_its_range_test_is_in_range() {
+        let above = f32::from_bits(MAX_COORDINATE.to_bits() + 1);
+        let values = [
+            0.0,
+            -0.0,
+            f32::from_bits(1),
+            -1.5,
+            2.5,
+            MAX_COORDINATE,
+            -MAX_COORDINATE,
+            above,
+            -above,
+            f32::MAX,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            -f32::NAN,
+            f32::from_bits(0x7f80_0001),
+            f32::from_bits(0xffff_ffff),
+        ];
+        for &x in &values {
+            for &y in &values {
+                for &z in &values {
+                    let v = Vec3::new(x, y, z);
+                    let m = abs_max(v);
+                    assert_eq!(m <= MAX_COORDINATE, in_range(v), "{v:?}");
+                    if !v.is_nan() {
+                        assert_eq!(m.to_bits(), v.abs().max_element().to_bits(), "{v:?}");
+                    }
+                }
+            }
+        }
+    }
 
     /// The table's ln Tt is `log_attenuation` of each entry's Tt, which is ln T per channel
     /// (clamped to [0, 1]) for Hall's exponential and `None` for the identity and the other
