@@ -296,20 +296,20 @@ pub fn specular_power_with(x: f32, n: f32, method: PowerMethod) -> f32 {
 /// side: (N·H)^n or Phong's (R·V)^n, clamped at 0. The second value is the cosine L·H at which
 /// Fsr is evaluated (for both lobes, as in Hall's code).
 ///
-/// With `beyond` finite, a lobe with n·(1 − x) above it comes back as [`CUT`] instead
-/// ([`power_or_cut`]); [`f32::INFINITY`] gives the lobe always.
+/// With `beyond` finite, a lobe with n·(1 − x) above it comes back as `instead` ([`CUT`] or 0,
+/// [`power_or`]); [`f32::INFINITY`] gives the lobe always.
 #[inline]
 fn reflection_lobe(
     m: &Material,
     g: &ShadingGeometry,
     l: Vec3,
     p: PowerMethod,
-    beyond: f32,
+    (beyond, instead): (f32, f32),
 ) -> (f32, f32) {
     match m.specular_lobe {
         SpecularLobe::HalfVector => {
             let h = half_vector(g.v, l);
-            (power_or_cut(g.n.dot(h), m.n, p, beyond), l.dot(h))
+            (power_or(g.n.dot(h), m.n, p, beyond, instead), l.dot(h))
         }
         SpecularLobe::Phong => {
             let r = reflect(l, g.n);
@@ -319,7 +319,7 @@ fn reflection_lobe(
             } else {
                 1.0
             };
-            (power_or_cut(r.dot(g.v), m.n, p, beyond), cos_f)
+            (power_or(r.dot(g.v), m.n, p, beyond, instead), cos_f)
         }
     }
 }
@@ -327,7 +327,7 @@ fn reflection_lobe(
 /// Returns the transmitted-highlight lobe of `m` for a light in direction `l` on the far side,
 /// and the cosine at which Fst is evaluated (L·H'; for the Phong-like lobe, which has no facet,
 /// |N·L|, which equals L·H' at the lobe's peak), or `None` when there is no transmitted highlight.
-/// `beyond` as for [`reflection_lobe`].
+/// `beyond` as for [`reflection_lobe`], with [`CUT`] in place of the lobe.
 #[inline]
 fn transmission_lobe(
     m: &Material,
@@ -339,11 +339,11 @@ fn transmission_lobe(
     match m.transmission_lobe {
         TransmissionLobe::HalfVector => {
             let h = transmission_half_vector(g.v, l, g.eta_v, g.eta_t)?;
-            Some((power_or_cut(-g.n.dot(h), m.n_t, p, beyond), l.dot(h)))
+            Some((power_or(-g.n.dot(h), m.n_t, p, beyond, CUT), l.dot(h)))
         }
         TransmissionLobe::Phong => {
             let t = refract(g.v, g.n, g.eta_v, g.eta_t)?;
-            Some((power_or_cut(t.dot(l), m.n_t, p, beyond), -g.n.dot(l)))
+            Some((power_or(t.dot(l), m.n_t, p, beyond, CUT), -g.n.dot(l)))
         }
     }
 }
@@ -367,7 +367,7 @@ pub fn light_terms_with(
     power: PowerMethod,
 ) -> LightTerms {
     // A floor of 0 cuts nothing: the compiler drops the cut's code.
-    light_terms_or_cut(m, g, light, power, 0.0).unwrap_or_default()
+    light_terms_or_cut(m, g, light, power, 0.0, false).unwrap_or_default()
 }
 
 /// [`light_terms_with`], or `None` when the light's only term is a highlight and its lobe alone
@@ -381,6 +381,12 @@ pub fn light_terms_with(
 /// powers ([`PowerMethod::Powf`], [`PowerMethod::Integer`]) are bounded that way, and only
 /// lights whose color is the highlight alone: on the far side, or on the viewer's side of a
 /// material with no diffuse term.
+///
+/// With `color_only` (for [`light_color_with`], which returns the sum of the terms), the same
+/// bound also leaves out a reflected highlight too small to change the diffuse term it is
+/// added to: where every channel of it is below half an ulp of that channel of the diffuse
+/// term ([`negligible_beyond`]), the sum is the diffuse term, bit for bit, and the highlight
+/// comes back as 0 without its power and Fresnel factor.
 #[inline(always)]
 fn light_terms_or_cut(
     m: &Material,
@@ -388,6 +394,7 @@ fn light_terms_or_cut(
     light: &LightSample,
     power: PowerMethod,
     floor: f32,
+    color_only: bool,
 ) -> Option<LightTerms> {
     let mut out = LightTerms::default();
     if light.intensity.is_black() {
@@ -400,10 +407,15 @@ fn light_terms_or_cut(
             out.diffuse = lambert(m, light.intensity, n_dot_l);
         }
         if m.reflects() {
-            let beyond = if bounded && !m.diffuse() {
-                cut_beyond(m.ksr * fresnel_bound(&m.fsr), floor)
+            let kf = m.ksr * fresnel_bound(&m.fsr);
+            let beyond = if !bounded {
+                (f32::INFINITY, 0.0)
+            } else if !m.diffuse() {
+                (cut_beyond(kf, floor), CUT)
+            } else if color_only {
+                (negligible_beyond(m, kf, n_dot_l), 0.0)
             } else {
-                f32::INFINITY
+                (f32::INFINITY, 0.0)
             };
             let (lobe, cos_f) = reflection_lobe(m, g, light.l, power, beyond);
             if lobe == CUT {
@@ -434,21 +446,38 @@ fn light_terms_or_cut(
     Some(out)
 }
 
-/// What [`power_or_cut`] returns for a cut lobe: no lobe value is negative.
+/// What [`power_or`] returns for a cut lobe: no lobe value is negative.
 const CUT: f32 = -1.0;
 
-/// [`specular_power_with`], or [`CUT`] when n·(1 − x) (x clamped to \[0, 1\]) is above
+/// [`specular_power_with`], or `instead` when n·(1 − x) (x clamped to \[0, 1\]) is above
 /// `beyond` and x^n is not certainly 0 (n·(1 − x) at most 110, where [`specular_power`] stops
 /// calling `powf`). x^n ≤ e^(−n(1−x)) for every x in \[0, 1\] and n > 0, and the flat lobe
-/// of n ≤ 0 (value 1) has n·(1 − x) ≤ 0, so a cut lobe is below e^(−`beyond`). NaN n·(1 − x)
-/// (n = ∞ at x = 1) is never cut.
+/// of n ≤ 0 (value 1) has n·(1 − x) ≤ 0, so a lobe left out is below e^(−`beyond`). NaN
+/// n·(1 − x) (n = ∞ at x = 1) is never left out.
 #[inline(always)]
-fn power_or_cut(x: f32, n: f32, method: PowerMethod, beyond: f32) -> f32 {
+fn power_or(x: f32, n: f32, method: PowerMethod, beyond: f32, instead: f32) -> f32 {
     let d = n * (1.0 - x.max(0.0).min(1.0));
     if d > beyond && !(d > POWF_ZERO_BEYOND) {
-        return CUT;
+        return instead;
     }
     specular_power_with(x, n, method)
+}
+
+/// The n·(1 − x) beyond which a reflected highlight k·F·x^n·I (k·F ≤ `kf`) adds nothing, bit for
+/// bit, to the diffuse term kdr·min(N·L, 1)·Fdr·I of material `m` it is summed with
+/// (`n_dot_l` = N·L > 0): [`cut_beyond`]`(kf, q·2⁻²⁶)` with q = kdr·min(N·L, 1)·min_c Fdr, so
+/// that every channel of the highlight is below I·q·2⁻²⁷, a quarter of the diffuse channel's
+/// 2⁻²⁵ (which is below half its ulp): round to nearest then gives the diffuse channel
+/// itself, with a factor 4 to spare for the roundings of both terms. Only for Fdr ≤ 1 (then
+/// I·Fdr cannot overflow, which would make the diffuse term smaller than I·q); otherwise, and
+/// for a Fdr with a black channel, [`f32::INFINITY`].
+#[inline(always)]
+fn negligible_beyond(m: &Material, kf: f32, n_dot_l: f32) -> f32 {
+    if !(m.fdr.max_channel() <= 1.0) {
+        return f32::INFINITY;
+    }
+    let q = m.kdr * n_dot_l.min(1.0) * m.fdr.min_channel();
+    cut_beyond(kf, q * (1.0 / 67_108_864.0))
 }
 
 /// The n·(1 − x) beyond which a highlight k·F·x^n with k·F ≤ `kf` is below half of `floor`:
@@ -479,7 +508,10 @@ fn fresnel_bound(f: &Fresnel) -> f32 {
 
 /// Returns one light's color at a point: the sum of [`light_terms_with`]'s three terms,
 /// `(specular_reflection + specular_transmission) + diffuse`, bit for bit, without adding the
-/// terms that the light's side makes zero (what the tracer's color-only path calls).
+/// terms that the light's side makes zero (what the tracer's color-only path calls), and
+/// without evaluating a reflected highlight that its lobe alone shows to be below half an ulp
+/// of every channel of the diffuse term (the tail of a plastic's highlight: then the sum is
+/// the diffuse term, bit for bit; for the exact powers, and a Fdr of at most 1).
 #[inline]
 #[must_use]
 pub fn light_color_with(
@@ -488,7 +520,8 @@ pub fn light_color_with(
     light: &LightSample,
     power: PowerMethod,
 ) -> Rgb {
-    let t = light_terms_with(m, g, light, power);
+    // A color-only evaluation: a highlight below half an ulp of the diffuse term is left out.
+    let t = light_terms_or_cut(m, g, light, power, 0.0, true).unwrap_or_default();
     // Every term is ≥ +0, so adding a zero term changes nothing, bit for bit: on the viewer's
     // side the transmission term is zero, on the far side the other two are.
     if g.n.dot(light.l) > 0.0 {
@@ -521,7 +554,7 @@ pub fn light_color_above_with(
     power: PowerMethod,
     floor: f32,
 ) -> Option<Rgb> {
-    let t = light_terms_or_cut(m, g, light, power, floor)?;
+    let t = light_terms_or_cut(m, g, light, power, floor, true)?;
     Some(if g.n.dot(light.l) > 0.0 {
         t.specular_reflection.add_nn(t.diffuse)
     } else {
@@ -582,7 +615,7 @@ pub fn specular_reflection_from_lights_with(
     let mut sum = Rgb::BLACK;
     for s in lights {
         if g.n.dot(s.l) > 0.0 && !s.intensity.is_black() {
-            let (lobe, cos_f) = reflection_lobe(m, g, s.l, power, f32::INFINITY);
+            let (lobe, cos_f) = reflection_lobe(m, g, s.l, power, (f32::INFINITY, 0.0));
             if lobe > 0.0 {
                 sum += s.intensity * m.fsr.reflectance(cos_f, g.eta_v, g.eta_t) * lobe;
             }

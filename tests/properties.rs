@@ -637,6 +637,43 @@ proptest! {
         }
     }
 
+    /// `light_color_with` is the sum of `light_terms_with`'s terms, `(specular_reflection +
+    /// specular_transmission) + diffuse`, bit for bit, though it leaves out a highlight below
+    /// half an ulp of the diffuse term: for every power method, light side and geometry, with
+    /// sharp and broad highlights on diffuse materials, highlight coefficients up to 4 and
+    /// diffuse colors up to 4 (past the Fdr ≤ 1 the shortcut needs), and intensities from 0 to
+    /// `f32::MAX` (where the terms saturate).
+    #[test]
+    fn light_color_is_the_sum_of_the_light_terms_bit_for_bit(
+        (g, l) in geometry_and_light(),
+        m in bounded_material(),
+        n in prop_oneof![exponent(), 50.0f32..5000.0],
+        boost in prop_oneof![Just(1.0f32), Just(4.0f32)],
+        fdr_boost in prop_oneof![3 => Just(1.0f32), 1 => Just(4.0f32)],
+        i in prop_oneof![
+            3 => intensity(),
+            1 => (0.0f32..1.0).prop_map(|t| Rgb::splat(f32::MAX * t)),
+            1 => Just(Rgb::new(0.0, 1.0, 2.0)),
+        ],
+    ) {
+        let bits = |c: Rgb| c.to_array().map(f32::to_bits);
+        let mut m = m;
+        m.n = n;
+        m.ksr *= boost;
+        m.kst *= boost;
+        m.fdr *= fdr_boost;
+        let s = sample(l, i);
+        for p in [PowerMethod::Powf, PowerMethod::Integer, PowerMethod::Schlick] {
+            let t = shading::light_terms_with(&m, &g, &s, p);
+            let sum = (t.specular_reflection + t.specular_transmission) + t.diffuse;
+            prop_assert_eq!(
+                bits(shading::light_color_with(&m, &g, &s, p)),
+                bits(sum),
+                "{:?}: {:?}", p, t
+            );
+        }
+    }
+
     /// `light_color_above_with` is `light_color_with`, bit for bit, or `None`, and `None` only
     /// for a light that is below half the floor: a light whose only term is a highlight (on the
     /// far side, or on the viewer's side of a material with no diffuse term), with an exact
@@ -976,4 +1013,51 @@ fn light_color_above_cuts_a_sharp_highlights_tail_only() {
     }
     // Both the tails (cut) and the core (shaded) of the transmitted highlight were met.
     assert!(cut > 0 && lit > 0, "{cut} cut, {lit} lit");
+}
+
+/// The diffuse-plus-highlight shortcut of `light_color_with` at its edge: a plastic seen along
+/// its normal, the light swept so that n·(1 − N·H) runs finely across the range where the
+/// highlight's tail falls below the diffuse term's resolution, at 64 intensities whose diffuse
+/// channels take mantissas across their whole range (half an ulp is 2⁻²⁵ to 2⁻²⁴ of the
+/// value). The material is the bound's worst case, where it has least to spare: ksr·Fsr just
+/// below 1, kdr·N·L·Fdr just above 1/2, and a lobe so narrow (n = 10⁶) that x^n is e^(−n(1−x))
+/// to within 0.1 %. The color is the sum of the terms bit for bit throughout, and the shortcut
+/// was taken (the highlight was not zero where the color equals the diffuse term alone). A
+/// bound 8 times looser than the shortcut's (2⁻²³ for its 2⁻²⁶) fails this test.
+#[test]
+fn light_color_leaves_out_only_highlights_below_the_diffuse_terms_resolution() {
+    let plastic = Material {
+        kdr: 0.5001,
+        ksr: 1.0,
+        kst: 0.0,
+        fdr: Rgb::WHITE,
+        fsr: Fresnel::Constant(Rgb::splat(0.9999)),
+        n: 1e6,
+        specular_lobe: SpecularLobe::HalfVector,
+        ..Material::default()
+    };
+    let g = ShadingGeometry::facing(Vec3::Z, Vec3::Z, 1.0, 1.5);
+    let bits = |c: Rgb| c.to_array().map(f32::to_bits);
+    let mut left_out = 0;
+    for j in 0..64 {
+        let i = 1.0 + j as f32 / 64.0 + 1e-4 * j as f32;
+        for k in 0..4_000 {
+            let d = 14.0 + 10.0 * k as f32 / 4_000.0;
+            let half = (1.0 - d / plastic.n).acos();
+            let s = sample(
+                Vec3::new((2.0 * half).sin(), 0.0, (2.0 * half).cos()),
+                Rgb::splat(i),
+            );
+            for p in [PowerMethod::Powf, PowerMethod::Integer] {
+                let t = shading::light_terms_with(&plastic, &g, &s, p);
+                let sum = (t.specular_reflection + t.specular_transmission) + t.diffuse;
+                let c = shading::light_color_with(&plastic, &g, &s, p);
+                assert_eq!(bits(c), bits(sum), "I {i}, d {d}, {p:?}: {t:?}");
+                if !t.specular_reflection.is_black() && bits(c) == bits(Rgb::BLACK + t.diffuse) {
+                    left_out += 1;
+                }
+            }
+        }
+    }
+    assert!(left_out > 0);
 }
