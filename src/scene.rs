@@ -643,6 +643,39 @@ pub fn occlusion_by_closest_hit<S: Scene + ?Sized>(
 mod tests {
     use super::*;
 
+    /// A hit's error bound is measured against the larger of |point| and |origin| + t (largest
+    /// coordinates), capped at MAX_COORDINATE: a bound of MAX_RELATIVE_ERROR times that passes,
+    /// the next float above it is refused, and the cap holds for a ray from far away.
+    #[test]
+    fn the_error_bound_is_relative_to_the_larger_reach_capped() {
+        let materials = Materials::new(vec![Material::default()]).unwrap();
+        let above = |x: f32| f32::from_bits(x.to_bits() + 1);
+        // From (10, 0, 0) along +y to t = 1: |point| is 10, the reach 11.
+        // From 0.9 MAX along −x to 0.4 MAX: the reach 1.4 MAX, capped at MAX.
+        let m = MAX_COORDINATE;
+        for (origin, dir, t, scale) in [
+            (Vec3::new(10.0, 0.0, 0.0), Vec3::Y, 1.0, 11.0),
+            (Vec3::new(0.9 * m, 0.0, 0.0), -Vec3::X, 0.5 * m, m),
+        ] {
+            let ray = Ray::new(origin, dir);
+            let point = origin + t * dir;
+            let hit = |error: f32| Hit {
+                error,
+                ..Hit::new(t, point, -dir, 0)
+            };
+            let limit = MAX_RELATIVE_ERROR * scale;
+            let check = |e| check_hit_in_place(&mut hit(e), &ray, &materials).map(|_| ());
+            assert_eq!(check(limit), Ok(()), "{origin}");
+            assert_eq!(check(above(limit)), Err(Problem::HitErrorBound), "{origin}");
+            // The ordered checks agree.
+            assert!(check_hit(&hit(limit), &ray, &materials).is_ok());
+            assert_eq!(
+                check_hit(&hit(above(limit)), &ray, &materials).err(),
+                Some(Problem::HitErrorBound)
+            );
+        }
+    }
+
     /// `abs_max` is the largest |coordinate| wherever no coordinate is NaN, and its range test
     /// is `in_range` for every vector, NaNs of either sign and any payload included: every
     /// combination of special and boundary values in each coordinate.

@@ -1060,4 +1060,78 @@ fn light_color_leaves_out_only_highlights_below_the_diffuse_terms_resolution() {
         }
     }
     assert!(left_out > 0);
+
+    // A diffuse color above 1 (valid: Fdr is any non-negative color) at an intensity where
+    // I·Fdr overflows and saturates: the shortcut stays off, and the color is still the sum.
+    let bright = Material {
+        fdr: Rgb::splat(100.0),
+        ..plastic
+    };
+    for k in 0..4_000 {
+        let d = 14.0 + 10.0 * k as f32 / 4_000.0;
+        let half = (1.0 - d / bright.n).acos();
+        let s = sample(
+            Vec3::new((2.0 * half).sin(), 0.0, (2.0 * half).cos()),
+            Rgb::splat(f32::MAX / 2.0),
+        );
+        let t = shading::light_terms_with(&bright, &g, &s, PowerMethod::Powf);
+        let sum = (t.specular_reflection + t.specular_transmission) + t.diffuse;
+        let c = shading::light_color_with(&bright, &g, &s, PowerMethod::Powf);
+        assert_eq!(bits(c), bits(sum), "Fdr 100, d {d}: {t:?}");
+    }
+}
+
+/// The light cut's bound at its edge, where it has least to spare: k·F̂ just below a power of
+/// two, the floor a power of two, and a lobe so narrow (n = 10⁶) that x^n is e^(−n(1−x)) to
+/// within 0.1 %. The light is swept finely across the cut's threshold n·(1 − x) =
+/// ln 2 · (e(k·F̂) + 2 − e(floor)), for a constant Fsr whose largest channel is below 1 (the
+/// others smaller) and one near 4 (a valid material: Fsr is any non-negative color). Below
+/// the threshold the light is shaded; beyond it, cut, and each cut light's color is below half
+/// the floor times the intensity, as `light_color_above_with` promises.
+#[test]
+fn light_color_above_keeps_its_factor_two_at_the_edge() {
+    let floor = 1.0 / 16_777_216.0; // 2^-24
+    let g = ShadingGeometry::facing(Vec3::Z, Vec3::Z, 1.0, 1.5);
+    for fsr in [Rgb::new(0.3, 0.999_99, 0.5), Rgb::new(3.999_9, 0.2, 1.0)] {
+        let m = Material {
+            kdr: 0.0,
+            ksr: 1.0,
+            kst: 0.0,
+            fsr: Fresnel::Constant(fsr),
+            n: 1e6,
+            specular_lobe: SpecularLobe::HalfVector,
+            ..Material::default()
+        };
+        assert_eq!(m.validate(), Ok(()));
+        // e(kF̂) + 2 − e(2⁻²⁴): kF̂ is just below 1 (e = −1) or just below 4 (e = 1).
+        let e_kf = if fsr.max_channel() < 1.0 { -1.0 } else { 1.0 };
+        let edge = std::f32::consts::LN_2 * (e_kf + 2.0 + 24.0);
+        let (mut cut, mut lit) = (0, 0);
+        for k in 0..4_000 {
+            let d = edge - 1.0 + 2.0 * k as f32 / 4_000.0;
+            let half = (1.0 - d / m.n).acos();
+            let s = sample(
+                Vec3::new((2.0 * half).sin(), 0.0, (2.0 * half).cos()),
+                Rgb::splat(1.5),
+            );
+            let exact = shading::light_color_with(&m, &g, &s, PowerMethod::Powf);
+            match shading::light_color_above_with(&m, &g, &s, PowerMethod::Powf, floor) {
+                None => {
+                    cut += 1;
+                    // Half the floor times max_c(I) = 1.5.
+                    let half_floor = 0.5 * f64::from(floor) * 1.5;
+                    assert!(
+                        f64::from(exact.max_channel()) < half_floor,
+                        "Fsr {fsr:?}, d {d}: {exact:?} cut"
+                    );
+                }
+                Some(c) => {
+                    assert_eq!(c, exact);
+                    lit += 1;
+                }
+            }
+        }
+        // The sweep crossed the threshold.
+        assert!(cut > 0 && lit > 0, "Fsr {fsr:?}: {cut} cut, {lit} lit");
+    }
 }

@@ -965,12 +965,14 @@ fn color_only_traces_are_the_full_traces_bit_for_bit() {
 /// full light color): without the fast path every hit goes through the general light loop;
 /// with it, the loop gets what a host's shader that implements only `diffuse_only` gives.
 /// Its `light_color_above` is the shader's (`early_cut`) or the trait's default, which shades
-/// every light.
+/// every light; `floors`, when given, keeps the largest floor the tracer passed (its bits:
+/// floors are positive, so their bits order like them).
 #[derive(Clone, Copy)]
 struct Delegate<S> {
     shader: S,
     fast_path: bool,
     early_cut: bool,
+    floors: Option<&'static std::sync::atomic::AtomicU32>,
 }
 
 impl<S: hall::Shader> hall::Shader for Delegate<S> {
@@ -997,6 +999,9 @@ impl<S: hall::Shader> hall::Shader for Delegate<S> {
         light: &hall::LightSample,
         floor: f32,
     ) -> Option<Rgb> {
+        if let Some(f) = self.floors {
+            f.fetch_max(floor.to_bits(), std::sync::atomic::Ordering::Relaxed);
+        }
         if self.early_cut {
             self.shader.light_color_above(m, g, light, floor)
         } else {
@@ -1044,11 +1049,14 @@ fn lights_cut_unshaded_are_lights_the_light_epsilon_cuts() {
                     ..Settings::default()
                 };
                 let shader = hall::HallShader::with_power(power);
+                static FLOORS: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+                FLOORS.store(0, std::sync::atomic::Ordering::Relaxed);
                 let tracer = |early_cut| {
                     let d = Delegate {
                         shader,
                         fast_path: true,
                         early_cut,
+                        floors: early_cut.then_some(&FLOORS),
                     };
                     Tracer::with_shader(settings, d).unwrap()
                 };
@@ -1105,6 +1113,14 @@ fn lights_cut_unshaded_are_lights_the_light_epsilon_cuts() {
                 // Each light cut unshaded adds the light ε to the cut weight, in place of its
                 // own weight (below the light ε) when the shaded path cut it too.
                 assert!(weight >= 0.0, "{name}: the cut weight fell by {weight:e}");
+                // The floor is the light ε over the path weight's largest channel: above the
+                // light ε on a path that has lost half its weight or more.
+                let most = f32::from_bits(FLOORS.load(std::sync::atomic::Ordering::Relaxed));
+                assert_eq!(
+                    most > 2.0 * light_epsilon,
+                    light_epsilon > 0.0,
+                    "{name}: {most:e}"
+                );
                 // And the shader did cut lights unshaded (some of them tails that were black).
                 assert_eq!(
                     more_cuts > 0,
@@ -1141,6 +1157,7 @@ fn diffuse_only_matches_for<S: hall::Shader + Copy>(shader: S) {
                 shader,
                 fast_path,
                 early_cut,
+                floors: None,
             },
         )
         .unwrap()
