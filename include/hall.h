@@ -870,7 +870,8 @@ typedef struct hall_counters {
   uint64_t transmission;
   // Tree nodes (rays that hit and were shaded).
   uint64_t nodes;
-  // Branches cut by ε, and lights given no shadow ray by the light ε.
+  // Branches cut by ε, and lights given no shadow ray by the light ε (including lights cut
+  // before they were shaded, some of which shading would have found black).
   uint64_t cut_by_epsilon;
   // Branches cut by the depth limit.
   uint64_t cut_by_depth;

@@ -425,9 +425,10 @@ pub(crate) fn check_hit_in_place<'m>(
     let t = hit.t;
     let pmax = abs_max(hit.point);
     let reach = abs_max(ray.origin) + t;
-    // Plain comparisons: the scale matters only when every check passes, and then neither
-    // operand is NaN.
-    let scale = if pmax > reach { pmax } else { reach };
+    // Plain comparisons: the scale matters only when every check passes, and then pmax is not
+    // NaN; a NaN reach (a ray origin `check_hit`'s caller did not validate) gives pmax, as
+    // `f32::max` would, and the ordered checks agree.
+    let scale = if reach > pmax { reach } else { pmax };
     let scale = if scale < MAX_COORDINATE {
         scale
     } else {
@@ -674,6 +675,24 @@ mod tests {
                 Some(Problem::HitErrorBound)
             );
         }
+    }
+
+    /// A ray origin with a NaN (which the tracer never passes, but `check_hit` is public) does
+    /// not widen the error bound's scale: both checks measure the bound against the point.
+    #[test]
+    fn a_nan_origin_does_not_widen_the_error_bound() {
+        let materials = Materials::new(vec![Material::default()]).unwrap();
+        let ray = Ray::new(Vec3::new(f32::NAN, 0.0, 0.0), Vec3::X);
+        let hit = Hit {
+            error: 0.5,
+            ..Hit::new(1.0, Vec3::X, -Vec3::X, 0)
+        };
+        let fast = check_hit_in_place(&mut hit.clone(), &ray, &materials).map(|_| ());
+        assert_eq!(fast, Err(Problem::HitErrorBound));
+        assert_eq!(
+            check_hit(&hit, &ray, &materials).err(),
+            Some(Problem::HitErrorBound)
+        );
     }
 
     /// `abs_max` is the largest |coordinate| wherever no coordinate is NaN, and its range test

@@ -177,7 +177,9 @@ pub struct Counters {
     /// The deepest level of any ray cast (the primary ray is 0).
     pub deepest: u32,
     /// Branches not traced because their weight was below ε, and lights given no shadow ray
-    /// because theirs was below [`Settings::light_epsilon`].
+    /// because theirs was below [`Settings::light_epsilon`] (including lights the shader cut
+    /// before shading them, [`Shader::light_color_above`](crate::Shader::light_color_above),
+    /// some of which shading would have found black).
     pub cut_by_epsilon: u64,
     /// Branches not traced because of the depth limit.
     pub cut_by_depth: u64,

@@ -32,12 +32,16 @@ pub trait Shader: Sync {
         (t.specular_reflection + t.specular_transmission) + t.diffuse
     }
     /// Returns [`Shader::light_color`], bit for bit, or `None` when the shader can tell, more
-    /// cheaply than by shading, that the light's color c here is below `floor` relative to its
-    /// intensity I: max_c(c) < `floor` · max_c(I). `floor` is positive and finite when the
-    /// tracer asks (its light ε over the path weight's largest channel: the light would be cut
-    /// at that floor); a shader that answers `None` must be sure of it, since the tracer then
-    /// cuts the light unshaded. Returning the color for a light below `floor` is always
-    /// correct (the tracer then cuts it by its own test), and is what the default does.
+    /// cheaply than by shading, that the light's color c here is below half of `floor` relative
+    /// to its intensity I: max_c(c) < `floor` / 2 · max_c(I). The tracer asks only with its
+    /// light ε on ([`crate::Settings::light_epsilon`] > 0), with `floor` its light ε over the
+    /// path weight's largest channel: positive, and +∞ or subnormal for an extreme path
+    /// weight. A light below `floor` is one the tracer would cut, and the half leaves room for
+    /// the roundings of the tracer's own test, so that a light cut here is one it would have
+    /// cut after shading and no color changes. The tracer then cuts the light unshaded (it
+    /// counts as cut, with the light ε as its weight). Returning the color for a light below
+    /// the floor is always correct (the tracer then cuts it by its own test), and is what the
+    /// default does.
     #[inline]
     fn light_color_above(
         &self,

@@ -401,6 +401,13 @@ fn light_terms_or_cut(
         return Some(out);
     }
     let bounded = !matches!(power, PowerMethod::Schlick);
+    // The cut's roundings are relative only where the light's level floor·max_c(I) is a
+    // normal float with room to spare; below 2⁻¹⁰⁰ (a subnormal intensity, say) nothing is cut.
+    let floor = if floor * light.intensity.max_channel() >= CUT_LEVEL_MIN {
+        floor
+    } else {
+        0.0
+    };
     let n_dot_l = g.n.dot(light.l);
     if n_dot_l > 0.0 {
         if m.diffuse() {
@@ -413,7 +420,7 @@ fn light_terms_or_cut(
             } else if !m.diffuse() {
                 (cut_beyond(kf, floor), CUT)
             } else if color_only {
-                (negligible_beyond(m, kf, n_dot_l), 0.0)
+                (negligible_beyond(m, kf, n_dot_l, out.diffuse), 0.0)
             } else {
                 (f32::INFINITY, 0.0)
             };
@@ -449,9 +456,15 @@ fn light_terms_or_cut(
 /// What [`power_or`] returns for a cut lobe: no lobe value is negative.
 const CUT: f32 = -1.0;
 
+/// The smallest level, floor·max_c(I) for the cut and a diffuse channel for the shortcut of
+/// [`negligible_beyond`], at which either leaves a highlight out (2⁻¹⁰⁰): far enough above the
+/// subnormals that every rounding on the way is relative.
+const CUT_LEVEL_MIN: f32 = 1.0 / 1_267_650_600_228_229_401_496_703_205_376.0;
+
 /// [`specular_power_with`], or `instead` when n·(1 − x) (x clamped to \[0, 1\]) is above
-/// `beyond` and x^n is not certainly 0 (n·(1 − x) at most 110, where [`specular_power`] stops
-/// calling `powf`). x^n ≤ e^(−n(1−x)) for every x in \[0, 1\] and n > 0, and the flat lobe
+/// `beyond` and x^n is not certainly 0 (n·(1 − x) at most 110, beyond which
+/// [`specular_power`] returns 0 without calling `powf`; the integer power has no such limit,
+/// and a lobe beyond it is left out in the same way). x^n ≤ e^(−n(1−x)) for every x in \[0, 1\] and n > 0, and the flat lobe
 /// of n ≤ 0 (value 1) has n·(1 − x) ≤ 0, so a lobe left out is below e^(−`beyond`). NaN
 /// n·(1 − x) (n = ∞ at x = 1) is never left out.
 #[inline(always)]
@@ -468,15 +481,18 @@ fn power_or(x: f32, n: f32, method: PowerMethod, beyond: f32, instead: f32) -> f
 /// (`n_dot_l` = N·L > 0): [`cut_beyond`]`(kf, q·2⁻²⁶)` with q = kdr·min(N·L, 1)·min_c Fdr, so
 /// that every channel of the highlight is below I·q·2⁻²⁷, a quarter of the diffuse channel's
 /// 2⁻²⁵ (which is below half its ulp): round to nearest then gives the diffuse channel
-/// itself, with a factor 4 to spare for the roundings of both terms. Only for Fdr ≤ 1 (then
-/// I·Fdr cannot overflow, which would make the diffuse term smaller than I·q); otherwise, and
-/// for a Fdr with a black channel, [`f32::INFINITY`].
+/// itself, with a factor 4 to spare for the roundings of both terms. Only where `diffuse`
+/// (the computed term) is I·q to within those roundings: Fdr ≤ 1 (I·Fdr cannot overflow),
+/// kdr·min(N·L, 1) ≤ 1, and every diffuse channel at least 2⁻¹⁰⁰ (then I·Fdr, at least as
+/// large, did not underflow either); otherwise, and for a Fdr with a black channel,
+/// [`f32::INFINITY`].
 #[inline(always)]
-fn negligible_beyond(m: &Material, kf: f32, n_dot_l: f32) -> f32 {
-    if !(m.fdr.max_channel() <= 1.0) {
+fn negligible_beyond(m: &Material, kf: f32, n_dot_l: f32, diffuse: Rgb) -> f32 {
+    let kn = m.kdr * n_dot_l.min(1.0);
+    if !(m.fdr.max_channel() <= 1.0 && kn <= 1.0 && diffuse.min_channel() >= CUT_LEVEL_MIN) {
         return f32::INFINITY;
     }
-    let q = m.kdr * n_dot_l.min(1.0) * m.fdr.min_channel();
+    let q = kn * m.fdr.min_channel();
     cut_beyond(kf, q * (1.0 / 67_108_864.0))
 }
 
@@ -544,7 +560,9 @@ pub fn light_color_with(
 /// formulas). Such a light's color is below half of `floor` · max_c(I), since
 /// x^n ≤ e^(−n(1−x)). Elsewhere the light is shaded and returned, as [`light_color_with`]
 /// returns it, bit for bit, whether it is below `floor` or not: `None` is a saving, never a
-/// different answer. A `floor` of 0, negative, NaN, infinite or subnormal cuts nothing.
+/// different answer. A `floor` of 0, negative, NaN, infinite or subnormal cuts nothing, and
+/// neither does a level `floor`·max_c(I) below 2⁻¹⁰⁰ (a subnormal intensity, whose roundings
+/// are not relative).
 #[inline]
 #[must_use]
 pub fn light_color_above_with(

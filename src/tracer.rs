@@ -915,6 +915,8 @@ impl<Sh: Shader> Tracer<Sh> {
             };
             let sum = if B::ON || spectral {
                 (lt.specular_reflection + lt.specular_transmission) + lt.diffuse
+            } else if !cut {
+                self.shader.light_color(m, g, &s)
             } else if let Some(c) = self.shader.light_color_above(m, g, &s, floor) {
                 c
             } else {

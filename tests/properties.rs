@@ -1135,3 +1135,59 @@ fn light_color_above_keeps_its_factor_two_at_the_edge() {
         assert!(cut > 0 && lit > 0, "Fsr {fsr:?}: {cut} cut, {lit} lit");
     }
 }
+
+/// Found by review, both left to shading in full: a diffuse term far below I·q because I·Fdr
+/// underflowed before a large kdr scaled it (kdr 2⁸⁰, Fdr 2⁻⁵¹, I 2⁻¹⁰⁰: the diffuse term is 0
+/// while the highlight is not), and a light cut whose level floor·max_c(I) is subnormal (an
+/// intensity of 2⁻¹⁴⁹ at floor 1, 2⁻¹²⁶ at 2⁻²⁰), where one rounding can double a value.
+#[test]
+fn light_color_shortcuts_stay_off_where_roundings_are_not_relative() {
+    let bits = |c: Rgb| c.to_array().map(f32::to_bits);
+    let g = ShadingGeometry::facing(Vec3::Z, Vec3::Z, 1.0, 1.5);
+    let huge = Material {
+        kdr: 2f32.powi(80),
+        fdr: Rgb::splat(2f32.powi(-51)),
+        ksr: 1.0,
+        kst: 0.0,
+        fsr: Fresnel::Constant(Rgb::WHITE),
+        n: 10.0,
+        specular_lobe: SpecularLobe::HalfVector,
+        ..Material::default()
+    };
+    assert_eq!(huge.validate(), Ok(()));
+    let s = sample(Vec3::Z, Rgb::splat(2f32.powi(-100)));
+    for p in [PowerMethod::Powf, PowerMethod::Integer] {
+        let t = shading::light_terms_with(&huge, &g, &s, p);
+        assert!(!t.specular_reflection.is_black());
+        let sum = (t.specular_reflection + t.specular_transmission) + t.diffuse;
+        assert_eq!(bits(shading::light_color_with(&huge, &g, &s, p)), bits(sum));
+    }
+    let tiny = |ksr: f32, f: f32, n: f32| Material {
+        kdr: 0.0,
+        ksr,
+        kst: 0.0,
+        fsr: Fresnel::Constant(Rgb::splat(f)),
+        n,
+        specular_lobe: SpecularLobe::HalfVector,
+        ..Material::default()
+    };
+    for (m, angle, i, floor) in [
+        (tiny(3.9, 0.51, 10.0), 1.066f32, f32::from_bits(1), 1.0f32),
+        (
+            tiny(2.0 - f32::EPSILON, 1.0, 1e6),
+            0.011_043_4,
+            f32::MIN_POSITIVE,
+            2f32.powi(-20),
+        ),
+    ] {
+        let s = sample(Vec3::new(angle.sin(), 0.0, angle.cos()), Rgb::splat(i));
+        for p in [PowerMethod::Powf, PowerMethod::Integer] {
+            let exact = shading::light_color_with(&m, &g, &s, p);
+            assert_eq!(
+                shading::light_color_above_with(&m, &g, &s, p, floor),
+                Some(exact),
+                "I {i:e}, floor {floor:e}"
+            );
+        }
+    }
+}

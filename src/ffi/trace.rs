@@ -109,7 +109,8 @@ pub struct hall_counters {
     pub transmission: u64,
     /// Tree nodes (rays that hit and were shaded).
     pub nodes: u64,
-    /// Branches cut by ε, and lights given no shadow ray by the light ε.
+    /// Branches cut by ε, and lights given no shadow ray by the light ε (including lights cut
+    /// before they were shaded, some of which shading would have found black).
     pub cut_by_epsilon: u64,
     /// Branches cut by the depth limit.
     pub cut_by_depth: u64,
