@@ -1030,9 +1030,11 @@ impl<S: hall::Shader> hall::Shader for Delegate<S> {
 /// without the early cut, every pixel's color, terms and first hit are the same bit for bit,
 /// for both traces, and so are the tree and the shadow rays. Only the count of cut lights may
 /// grow (a tail that `powf` would have made exactly 0 is counted as cut rather than black), and
-/// the cut weight (each light cut unshaded adds the light ε, an upper bound of its weight). On the default and glass scenes, at the
-/// default light ε and a coarse one, for both exact powers, and with the cut off (light ε 0):
-/// then the counters agree too.
+/// the cut weight (each light cut unshaded adds the light ε, an upper bound of its weight). On
+/// the default and glass scenes, at the default light ε and a coarse one, for both exact
+/// powers, and with the cut off (light ε 0): then the counters agree too, and the shader is
+/// not asked. With the cut on, the tracer passes floors above twice the light ε on the glass
+/// scene's dimmed paths.
 #[test]
 fn lights_cut_unshaded_are_lights_the_light_epsilon_cuts() {
     let bits = |c: Rgb| c.to_array().map(f32::to_bits);
