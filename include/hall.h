@@ -1011,8 +1011,9 @@ float hall_fresnel_schlick_dielectric(float cos_i, float eta_i, float eta_t);
 float hall_fresnel_conductor(float cos_i, float eta_i, float eta, float k);
 
 // Writes the 8-bit sRGB encoding of a linear color to `out[0..3]`: the tone map of hall's
-// examples (clip to [0, 1], the sRGB transfer function, round to nearest; NaN gives 0). Does
-// nothing when `out` is NULL.
+// examples (clip to [0, 1], the sRGB transfer function, round to nearest; NaN gives 0). Each
+// byte is the correctly rounded code of the exact transfer function, found in a table of its
+// 255 decision points rather than with a power function. Does nothing when `out` is NULL.
 //
 // # Safety
 // `out` must be NULL or point to 3 writable bytes.

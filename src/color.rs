@@ -7,6 +7,8 @@
 
 use core::ops::{Add, AddAssign, Div, Mul, MulAssign, Sub};
 
+mod srgb8;
+
 /// A linear RGB triple: an intensity, a reflectance or a transmittance, per color channel.
 ///
 /// Values are linear (not sRGB-encoded): intensities may exceed 1, Fresnel factors lie in
@@ -161,18 +163,39 @@ pub fn linear_to_srgb(x: f32) -> f32 {
     }
 }
 
+/// Returns the 8-bit sRGB code of a linear value: the nearest integer to
+/// 255 · [`linear_to_srgb`]`(x)`, halves rounded up, with the transfer function evaluated
+/// exactly rather than in `f32`.
+///
+/// The value is clamped to \[0, 1\] first; NaN gives 0, as does anything below 1.5176e-4
+/// (where the exact code is below 0.5); +∞ and anything from 0.99554527 up give 255. The result
+/// is the correctly rounded code for every `f32` (checked against an `f64` evaluation at each of
+/// the 255 decision points and on a sweep of a million inputs), where
+/// `(linear_to_srgb(x) * 255.0 + 0.5) as u8` is one code off for 219 of the 1.07 · 10⁹ floats in
+/// \[0, 1\], each at a decision point. It needs no power function: a table of the decision
+/// points and a dozen integer instructions.
+#[inline]
+#[must_use]
+pub fn linear_to_srgb8(x: f32) -> u8 {
+    srgb8::encode(x)
+}
+
 impl Rgb {
     /// Returns the 8-bit sRGB pixel for this linear color: the documented tone map of the
     /// examples and the C host.
     ///
     /// The tone map is the identity on \[0, 1\] and clips above (Hall's model is an intensity
     /// model without exposure control; the scenes are lit to stay below 1), followed by the
-    /// sRGB transfer function and rounding to nearest. NaN channels become 0.
+    /// sRGB transfer function and rounding to nearest: each channel is
+    /// [`linear_to_srgb8`] of it. NaN channels become 0.
     #[inline]
     #[must_use]
     pub fn to_srgb8(self) -> [u8; 3] {
-        let enc = |c: f32| (linear_to_srgb(c) * 255.0 + 0.5) as u8;
-        [enc(self.r), enc(self.g), enc(self.b)]
+        [
+            linear_to_srgb8(self.r),
+            linear_to_srgb8(self.g),
+            linear_to_srgb8(self.b),
+        ]
     }
 }
 

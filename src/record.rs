@@ -167,8 +167,8 @@ fn rgb(c: Rgb) -> String {
 
 /// Returns a display color for a node's contribution (sRGB hex, brightened for visibility).
 fn swatch(c: Rgb) -> String {
-    let enc = |x: f32| (crate::color::linear_to_srgb(x.clamp(0.0, 1.0)) * 255.0 + 0.5) as u8;
-    format!("#{:02x}{:02x}{:02x}", enc(c.r), enc(c.g), enc(c.b))
+    let [r, g, b] = c.to_srgb8();
+    format!("#{r:02x}{g:02x}{b:02x}")
 }
 
 impl RayTree {

@@ -166,8 +166,9 @@ pub extern "C" fn hall_fresnel_conductor(cos_i: f32, eta_i: f32, eta: f32, k: f3
 }
 
 /// Writes the 8-bit sRGB encoding of a linear color to `out[0..3]`: the tone map of hall's
-/// examples (clip to [0, 1], the sRGB transfer function, round to nearest; NaN gives 0). Does
-/// nothing when `out` is NULL.
+/// examples (clip to [0, 1], the sRGB transfer function, round to nearest; NaN gives 0). Each
+/// byte is the correctly rounded code of the exact transfer function, found in a table of its
+/// 255 decision points rather than with a power function. Does nothing when `out` is NULL.
 ///
 /// # Safety
 /// `out` must be NULL or point to 3 writable bytes.
