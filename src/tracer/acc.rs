@@ -1,0 +1,132 @@
+//! What a trace adds up: its color, its breakdowns (or none) and its first problem.
+
+use super::*;
+
+/// Where a node sits relative to the root, for [`Trace::first_hit`].
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(super) enum Branch {
+    Root,
+    Reflected,
+    Transmitted,
+}
+
+/// What a trace keeps besides its color, counters and first hit: the six-term breakdowns of
+/// [`Tracer::trace`] ([`Breakdowns`]), or nothing ([`ColorOnly`], [`Tracer::trace_color`]). A
+/// type parameter, so the color-only tree compiles with no breakdown code in it.
+pub(super) trait Breakdown: Default {
+    /// Whether the node's six local terms are built at all.
+    const ON: bool;
+    /// Whether the primary ray's first hit is kept ([`Trace::first`]).
+    const FIRST: bool = true;
+    /// Adds radiance `c` brought back by a ray of `kind` that did not hit (escaped or cut).
+    #[inline]
+    fn leaf(&mut self, kind: RayKind, branch: Branch, c: Rgb) {
+        let _ = (kind, branch, c);
+    }
+    /// Adds a node's local terms, already weighted by its path, whose sum is `lc`.
+    #[inline]
+    fn local(&mut self, branch: Branch, weighted: &Terms, lc: Rgb) {
+        let _ = (branch, weighted, lc);
+    }
+}
+
+/// No breakdowns: the color alone.
+#[derive(Default)]
+pub(super) struct ColorOnly;
+
+impl Breakdown for ColorOnly {
+    const ON: bool = false;
+}
+
+/// The color alone, and no first hit ([`Tracer::trace_color_into`]).
+#[derive(Default)]
+pub(super) struct Bare;
+
+impl Breakdown for Bare {
+    const ON: bool = false;
+    const FIRST: bool = false;
+}
+
+/// The six terms over the tree and at the first hit, and the background seen directly.
+#[derive(Default)]
+pub(super) struct Breakdowns {
+    pub(super) terms: Terms,
+    pub(super) first_hit: Terms,
+    pub(super) background: Rgb,
+}
+
+impl Breakdown for Breakdowns {
+    const ON: bool = true;
+
+    #[inline]
+    fn leaf(&mut self, kind: RayKind, branch: Branch, c: Rgb) {
+        match kind {
+            RayKind::Primary => self.background += c,
+            RayKind::Reflection => self.terms.specular_reflection_surfaces += c,
+            RayKind::Transmission | RayKind::Shadow => {
+                self.terms.specular_transmission_surfaces += c;
+            }
+        }
+        match branch {
+            Branch::Root => {}
+            Branch::Reflected => self.first_hit.specular_reflection_surfaces += c,
+            Branch::Transmitted => self.first_hit.specular_transmission_surfaces += c,
+        }
+    }
+
+    #[inline]
+    fn local(&mut self, branch: Branch, weighted: &Terms, lc: Rgb) {
+        self.terms.accumulate(weighted);
+        match branch {
+            Branch::Root => self.first_hit.accumulate(weighted),
+            Branch::Reflected => self.first_hit.specular_reflection_surfaces += lc,
+            Branch::Transmitted => self.first_hit.specular_transmission_surfaces += lc,
+        }
+    }
+}
+
+/// What a trace adds up, and the first problem it met. The counters are the caller's, added to
+/// in place (one primary ray's trace adds to a pixel's or a row's sum without a copy);
+/// `base` is what they counted before this trace, for the per-tree ray budget.
+pub(super) struct Acc<'c, B> {
+    pub(super) color: Rgb,
+    pub(super) breakdown: B,
+    pub(super) counters: &'c mut Counters,
+    pub(super) base: u64,
+    pub(super) first: Option<FirstHit>,
+    pub(super) error: Option<TraceError>,
+}
+
+impl<'c, B: Breakdown> Acc<'c, B> {
+    #[inline]
+    pub(super) fn new(counters: &'c mut Counters) -> Self {
+        Self {
+            color: Rgb::BLACK,
+            breakdown: B::default(),
+            base: counters.rays(),
+            counters,
+            first: None,
+            error: None,
+        }
+    }
+
+    /// Keeps the first problem a scene's answer had.
+    #[cold]
+    #[inline(never)]
+    pub(super) fn fail(&mut self, problem: Problem, kind: RayKind, depth: u32) {
+        if self.error.is_none() {
+            self.error = Some(TraceError::InvalidHit {
+                problem,
+                kind,
+                depth,
+            });
+        }
+    }
+
+    /// Adds radiance `c` brought back by a ray of `kind` that did not hit (escaped or cut).
+    #[inline]
+    pub(super) fn add_leaf(&mut self, kind: RayKind, branch: Branch, c: Rgb) {
+        self.color = self.color.add_nn(c);
+        self.breakdown.leaf(kind, branch, c);
+    }
+}
