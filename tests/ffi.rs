@@ -3445,12 +3445,11 @@ fn materials_convert_to_c_and_back() {
 /// produces NaN. Two mirrors facing each other with ksr = 1e20 overflow the path weight to
 /// infinity at the second bounce (1e40 > f32::MAX), and infinity times a zero term is NaN.
 ///
-/// KNOWN LIBRARY BUG (src/tracer.rs): this fails today. `Tracer::trace` returns `Ok` with a NaN
-/// color (and `cut_weight` = inf), and `hall_trace` / `hall_trace_batch` report
-/// `HALL_STATUS_OK` with it. The property test `traces_never_panic_and_match_the_rust_tracer`
-/// finds the same now and then through arbitrary callbacks (a huge `ksr` on a dielectric; its
-/// shrunk case is seed `cc 2d30b8537c8e56ed1b66826de8a721f4ebab8d5fdf6626f1ca74b243e4eeb2a6` in
-/// `tests/ffi.proptest-regressions` once proptest has saved it).
+/// This was a library bug when the test was written: `Tracer::trace` returned `Ok` with a NaN
+/// color (and `cut_weight` = inf), and `hall_trace` / `hall_trace_batch` reported
+/// `HALL_STATUS_OK` with it; the property test `traces_never_panic_and_match_the_rust_tracer`
+/// found the same through arbitrary callbacks. Color arithmetic now saturates at `f32::MAX`
+/// (`Rgb`'s docs), so the weight stays finite and the color with it.
 #[test]
 fn huge_valid_coefficients_never_give_nan() {
     use hall::shapes::{Plane, Shape, Sky, Surface};
