@@ -1,0 +1,336 @@
+//! The reference tree: Whitted's tree in f64 with no ε, the media list and the bands.
+
+use super::*;
+
+/// A medium a reference ray is inside.
+#[derive(Clone, Copy)]
+pub(super) struct Medium64 {
+    /// The RGB index.
+    pub(super) ior: f64,
+    /// The index as a function of wavelength (the entered material's; the outside has none).
+    pub(super) dispersion: Dispersion64,
+    pub(super) attenuation: Attenuation64,
+}
+
+impl Medium64 {
+    /// The index at `wavelength` (nm), or the RGB index for an RGB ray.
+    pub(super) fn ior_at(&self, wavelength: Option<f64>) -> f64 {
+        self.dispersion.index_or(wavelength, self.ior)
+    }
+}
+
+/// The media a reference ray is inside, innermost first, linked through the stack frames as
+/// in the f32 tracer: entering pushes a new head, leaving takes the parent's tail, and the
+/// outside medium stays when a ray leaves a surface it never entered.
+#[derive(Clone, Copy)]
+pub(super) struct Media64<'a> {
+    pub(super) top: Medium64,
+    pub(super) below: Option<&'a Media64<'a>>,
+}
+
+impl<'a> Media64<'a> {
+    pub(super) fn top(&self) -> &Medium64 {
+        &self.top
+    }
+    pub(super) fn below_top(&self) -> &Medium64 {
+        self.below.map_or(&self.top, |b| &b.top)
+    }
+    pub(super) fn pushed(&'a self, m: Medium64) -> Self {
+        Self {
+            top: m,
+            below: Some(self),
+        }
+    }
+    pub(super) fn popped(&'a self) -> &'a Self {
+        self.below.unwrap_or(self)
+    }
+}
+
+/// The reference renderer: a scene, a camera, the depth limit and the wavelength bands.
+///
+/// # Dispersion
+///
+/// A ray is RGB (no wavelength) until it *splits*: at a hit of an RGB ray, with
+/// [`Reference::bands`] not empty, where the material is dispersive or the medium beyond the
+/// surface (the one a leaving ray enters) is. At a split node the reflected ray stays one RGB
+/// ray weighted by Σ_k (band weight) × (the reflected weight at band k's indices, its share
+/// under total internal reflection included); the transmitted branch becomes one child per band, each
+/// refracted with the two sides' indices at the band's centroid wavelength (a medium without
+/// dispersion keeps its constant index), of weight kst·Fst at those indices times the band's
+/// RGB weight, none for a band under total internal reflection; a light beyond the surface
+/// (N·L < 0, N facing the viewer) gives Σ_k (band weight) × (the transmitted highlight at
+/// band k's indices); lights on the viewer's side and the ambient term are as without
+/// dispersion. Below a split every node evaluates every index (the material's and the media's)
+/// at its ray's wavelength, for Fresnel, refraction and both highlights, and never splits
+/// again; its children keep the wavelength. Shadow rays are not refracted and filter with the
+/// RGB index. A scene without a dispersive material traces exactly the tree it traces with no
+/// bands.
+#[derive(Clone, Debug)]
+pub struct Reference {
+    /// The scene in f64.
+    pub scene: Scene64,
+    /// The camera in f64.
+    pub camera: Camera64,
+    /// The deepest level traced (primary ray = 0).
+    pub max_depth: u32,
+    /// The bands a transmitted ray splits into at a dispersive interface (see
+    /// [`crate::spectral`] and the rules above); empty turns dispersion off.
+    /// [`Reference::new`] uses [`band_table`]`(`[`DEFAULT_BANDS`]`)`, [`Reference::with_bands`]
+    /// another count. Any table may be set here; only one that
+    /// tiles 380–780 nm with weights summing to (1, 1, 1) keeps white light white.
+    pub bands: Vec<Band64>,
+}
+
+impl Reference {
+    /// Returns the reference for an f32 scene and camera: exact Fresnel, depth
+    /// [`REFERENCE_DEPTH`], [`DEFAULT_BANDS`] wavelength bands.
+    #[must_use]
+    pub fn new(scene: &ListScene, camera: &Camera) -> Self {
+        Self {
+            scene: Scene64::from_list(scene, true),
+            camera: Camera64::from_f32(camera),
+            max_depth: REFERENCE_DEPTH,
+            bands: band_table(DEFAULT_BANDS),
+        }
+    }
+
+    /// Returns the reference with `k` wavelength bands ([`band_table`]`(k)`); 0 turns
+    /// dispersion off: every material refracts with its RGB `ior`. Unlike the f32 tracer's
+    /// [`Settings::bands`](crate::Settings::bands), `k` has no upper limit.
+    #[must_use]
+    pub fn with_bands(self, k: u32) -> Self {
+        Self {
+            bands: band_table(k),
+            ..self
+        }
+    }
+
+    /// Returns the radiance of the ray from `origin` in unit `direction`, adding what it cast
+    /// to `counters` (primary, shadow, reflected and transmitted rays, each band's child
+    /// counted as one transmitted ray; nodes; the branches the depth limit cut and their
+    /// summed weight).
+    #[must_use]
+    pub fn trace(&self, origin: DVec3, direction: DVec3, counters: &mut Counters) -> Rgb64 {
+        let media = Media64 {
+            top: Medium64 {
+                ior: OUTSIDE_IOR,
+                dispersion: Dispersion64::None,
+                attenuation: Attenuation64::None,
+            },
+            below: None,
+        };
+        counters.primary += 1;
+        let ray = Ray64 {
+            origin,
+            direction,
+            t_max: f64::INFINITY,
+        };
+        self.radiance(&ray, 0, Attenuation64::None, &media, None, counters)
+    }
+
+    /// Returns the mean color of pixel (`px`, `py`) of a `width` × `height` image over the
+    /// sample grid of [`crate::shapes::render_pixel`], adding the rays cast to `counters`.
+    #[must_use]
+    pub fn render_pixel(
+        &self,
+        (px, py): (u32, u32),
+        (width, height): (u32, u32),
+        samples: u32,
+        counters: &mut Counters,
+    ) -> Rgb64 {
+        let n = grid_side(samples);
+        let inv = 1.0 / f64::from(n * n);
+        let mut sum = Rgb64::BLACK;
+        for j in 0..n {
+            for i in 0..n {
+                // The same positions as render_pixel computes in f32 (exact in both).
+                let x = f64::from(px as f32 + (i as f32 + 0.5) / n as f32);
+                let y = f64::from(py as f32 + (j as f32 + 0.5) / n as f32);
+                let (o, d) = self.camera.ray(x, y, width, height);
+                sum += self.trace(o, d, counters) * inv;
+            }
+        }
+        sum
+    }
+
+    /// The radiance arriving along `ray`, attenuated over the segment by the medium it crosses
+    /// and by `extra` (the parent's Tr for a reflected segment off its outside). `wavelength`
+    /// is `None` for an RGB ray, the band's centroid (nm) below a split.
+    pub(super) fn radiance(
+        &self,
+        ray: &Ray64,
+        depth: u32,
+        extra: Attenuation64,
+        media: &Media64<'_>,
+        wavelength: Option<f64>,
+        c: &mut Counters,
+    ) -> Rgb64 {
+        c.deepest = c.deepest.max(depth);
+        let Some(hit) = self.scene.intersect(ray) else {
+            return self.scene.sky.eval(ray.direction)
+                * media.top().attenuation.eval(f64::INFINITY)
+                * extra.eval(f64::INFINITY);
+        };
+        c.nodes += 1;
+        let segment = media.top().attenuation.eval(hit.t) * extra.eval(hit.t);
+        let m = hit.material;
+        let v = -ray.direction;
+        let entering = hit.normal.dot(ray.direction) < 0.0;
+        // The medium on the surface's outside: the ray's own when entering, the one it goes
+        // back into when leaving.
+        let outer = if entering {
+            media.top()
+        } else {
+            media.below_top()
+        };
+        // (n facing the viewer, viewer's index, far index) at a wavelength.
+        let sides = |l: Option<f64>| facing(v, hit.normal, outer.ior_at(l), m.ior_at(l));
+        let (n, eta_v, eta_t) = sides(wavelength);
+        let split = wavelength.is_none()
+            && !self.bands.is_empty()
+            && (m.dispersion.is_dispersive() || (!entering && outer.dispersion.is_dispersive()));
+        let p = hit.point;
+
+        let mut color = ambient(m, self.scene.ambient);
+        for light in &self.scene.lights {
+            let (l, distance, il) = match *light {
+                Light64::Point {
+                    position,
+                    intensity,
+                    inverse_square,
+                } => {
+                    let d = position - p;
+                    let r = d.length();
+                    if !(r > 0.0) {
+                        continue;
+                    }
+                    let il = if inverse_square {
+                        intensity * (1.0 / (r * r))
+                    } else {
+                        intensity
+                    };
+                    (d / r, r, il)
+                }
+                Light64::Directional {
+                    direction,
+                    intensity,
+                } => (direction, f64::INFINITY, intensity),
+            };
+            let side = if hit.normal.dot(l) >= 0.0 {
+                hit.normal
+            } else {
+                -hit.normal
+            };
+            let origin = offset(p, side, hit.error);
+            let t_max = if distance.is_finite() {
+                (distance - (origin - p).dot(l)) * (1.0 - f64::from(SHADOW_EPSILON))
+            } else {
+                f64::INFINITY
+            };
+            c.shadow += 1;
+            let vis = self.scene.occlusion(&Ray64 {
+                origin,
+                direction: l,
+                t_max,
+            });
+            let lt = light_terms(m, n, v, eta_v, eta_t, l, il * vis);
+            let transmitted = if split && n.dot(l) < 0.0 {
+                // The light seen through the surface, band by band.
+                let mut sum = Rgb64::BLACK;
+                for band in &self.bands {
+                    let (nb, ev, et) = sides(Some(band.wavelength));
+                    sum += band.weight
+                        * light_terms(m, nb, v, ev, et, l, il * vis).specular_transmission;
+                }
+                sum
+            } else {
+                lt.specular_transmission
+            };
+            color += lt.specular_reflection + transmitted + lt.diffuse;
+        }
+
+        // At a split the reflected ray carries each band's reflectance (its TIR share
+        // included) weighted by the band, so the split keeps energy where bands and the RGB
+        // index disagree about total internal reflection.
+        let wr = if split {
+            let mut sum = Rgb64::BLACK;
+            for band in &self.bands {
+                let (nb, ev, et) = sides(Some(band.wavelength));
+                sum += reflection_weight(m, nb, v, ev, et) * band.weight;
+            }
+            sum
+        } else {
+            reflection_weight(m, n, v, eta_v, eta_t)
+        };
+        if depth >= self.max_depth {
+            // Count what the depth limit leaves out, as the f32 tracer does (a split's
+            // transmitted share is its bands' weights summed).
+            let wt = if split {
+                let mut sum = Rgb64::BLACK;
+                for band in &self.bands {
+                    let (nb, ev, et) = sides(Some(band.wavelength));
+                    sum += transmission_weight(m, nb, v, ev, et) * band.weight;
+                }
+                sum
+            } else {
+                transmission_weight(m, n, v, eta_v, eta_t)
+            };
+            let cut = wr.max_channel() + wt.max_channel();
+            if cut > 0.0 {
+                c.cut_by_depth += 1;
+                c.cut_weight += cut;
+            }
+            return color * segment;
+        }
+        if wr.max_channel() > 0.0 {
+            c.reflection += 1;
+            let r = Ray64 {
+                origin: offset(p, n, hit.error),
+                direction: reflect(v, n),
+                t_max: f64::INFINITY,
+            };
+            let tr = if entering { m.tr } else { Attenuation64::None };
+            color += wr * self.radiance(&r, depth + 1, tr, media, wavelength, c);
+        }
+        let transmit = |n: DVec3, t: DVec3, l: Option<f64>, c: &mut Counters| {
+            c.transmission += 1;
+            let entered;
+            let inner = if entering {
+                entered = media.pushed(Medium64 {
+                    ior: m.ior,
+                    dispersion: m.dispersion,
+                    attenuation: m.tt,
+                });
+                &entered
+            } else {
+                media.popped()
+            };
+            let r = Ray64 {
+                origin: offset(p, -n, hit.error),
+                direction: t,
+                t_max: f64::INFINITY,
+            };
+            self.radiance(&r, depth + 1, Attenuation64::None, inner, l, c)
+        };
+        if split {
+            for band in &self.bands {
+                let l = Some(band.wavelength);
+                let (nb, ev, et) = sides(l);
+                let w = transmission_weight(m, nb, v, ev, et) * band.weight;
+                if w.max_channel() > 0.0
+                    && let Some(t) = refract(v, nb, ev, et)
+                {
+                    color += w * transmit(nb, t, l, c);
+                }
+            }
+        } else {
+            let wt = transmission_weight(m, n, v, eta_v, eta_t);
+            if wt.max_channel() > 0.0
+                && let Some(t) = refract(v, n, eta_v, eta_t)
+            {
+                color += wt * transmit(n, t, wavelength, c);
+            }
+        }
+        color * segment
+    }
+}
