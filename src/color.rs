@@ -336,6 +336,37 @@ mod tests {
     use super::*;
 
     #[test]
+    fn linear_to_srgb_is_the_transfer_function_to_within_its_rounding() {
+        // The f64 transfer function; over every float in [0, 1] the f32 formula's largest error
+        // is 1.5e-7 (measured once, exhaustively), near the junction, where
+        // 1.055 · x^(1/2.4) − 0.055 cancels a little.
+        let reference = |x: f64| {
+            if x <= 0.003_130_8 {
+                12.92 * x
+            } else {
+                1.055 * x.powf(1.0 / 2.4) - 0.055
+            }
+        };
+        let mut b = 0u32;
+        while b <= 1.0f32.to_bits() {
+            let x = f32::from_bits(b);
+            let err = (f64::from(linear_to_srgb(x)) - reference(f64::from(x))).abs();
+            assert!(err <= 2e-7, "x = {x:e}: error {err:e}");
+            b += 4099;
+        }
+        for (x, want) in [
+            (f32::NAN, 0.0),
+            (-1.0, 0.0),
+            (-0.0, 0.0),
+            (1.0, 1.0),
+            (2.0, 1.0),
+            (f32::INFINITY, 1.0),
+        ] {
+            assert!((linear_to_srgb(x) - want).abs() <= 1e-7, "{x}");
+        }
+    }
+
+    #[test]
     fn finite_non_negative_means_every_channel_in_zero_to_max() {
         let yes = [0.0, -0.0, 1.0, f32::MAX, f32::from_bits(1)];
         let no = [
