@@ -336,6 +336,23 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_8_bit_codes_are_the_transfer_functions_rounded() {
+        // 0.5 → 255 · 0.735357 = 187.52; 0.2158605 is the linear value of code 128 (to 7 digits);
+        // 0.002 is on the linear segment, 255 · 12.92 · 0.002 = 6.59.
+        for (x, code) in [
+            (0.5, 188),
+            (0.2158605, 128),
+            (0.002, 7),
+            (0.0, 0),
+            (1.0, 255),
+        ] {
+            assert_eq!(linear_to_srgb8(x), code, "{x}");
+        }
+        assert_eq!(Rgb::new(0.5, 0.002, 0.2158605).to_srgb8(), [188, 7, 128]);
+        assert_eq!(Rgb::new(f32::NAN, -1.0, 3.0).to_srgb8(), [0, 0, 255]);
+    }
+
+    #[test]
     fn linear_to_srgb_is_the_transfer_function_to_within_its_rounding() {
         // The f64 transfer function; over every float in [0, 1] the f32 formula's largest error
         // is 1.5e-7 (measured once, exhaustively), near the junction, where

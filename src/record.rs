@@ -165,7 +165,8 @@ fn rgb(c: Rgb) -> String {
     format!("({}, {}, {})", f(c.r), f(c.g), f(c.b))
 }
 
-/// Returns a display color for a node's contribution (sRGB hex, brightened for visibility).
+/// Returns a display color for a node's contribution: its 8-bit sRGB pixel ([`Rgb::to_srgb8`]) in
+/// hex, `#rrggbb`.
 fn swatch(c: Rgb) -> String {
     let [r, g, b] = c.to_srgb8();
     format!("#{r:02x}{g:02x}{b:02x}")
@@ -334,5 +335,16 @@ impl RayTree {
         }
         s.push_str("</svg>\n");
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_swatch_is_the_pixel_in_hex() {
+        assert_eq!(swatch(Rgb::new(0.5, 0.0, 1.0)), "#bc00ff");
+        assert_eq!(swatch(Rgb::new(f32::NAN, 2.0, 0.002)), "#00ff07");
     }
 }
