@@ -167,13 +167,13 @@ pub fn linear_to_srgb(x: f32) -> f32 {
 /// 255 · [`linear_to_srgb`]`(x)`, halves rounded up, with the transfer function evaluated
 /// exactly rather than in `f32`.
 ///
-/// The value is clamped to \[0, 1\] first; NaN gives 0, as does anything below 1.5176e-4
-/// (where the exact code is below 0.5); +∞ and anything from 0.99554527 up give 255. The result
+/// The value is clamped to \[0, 1\] first; NaN gives 0, as does anything below 1.517635e-4
+/// (where 255 · sRGB(x) is below 0.5); +∞ and anything from 0.99554527 up give 255. The result
 /// is the correctly rounded code for every `f32` (checked against an `f64` evaluation at each of
-/// the 255 decision points and on a sweep of a million inputs), where
-/// `(linear_to_srgb(x) * 255.0 + 0.5) as u8` is one code off for 219 of the 1.07 · 10⁹ floats in
-/// \[0, 1\], each at a decision point. It needs no power function: a table of the decision
-/// points and a dozen integer instructions.
+/// the 255 decision points and on a sweep of a million inputs; once, on all 2³² bit patterns),
+/// where `(linear_to_srgb(x) * 255.0 + 0.5) as u8` is one code off for 219 of the 1.07 · 10⁹
+/// floats in \[0, 1\] with glibc 2.36's `powf` (each at a decision point). It needs no power
+/// function: a table of the decision points and about twenty instructions.
 #[inline]
 #[must_use]
 pub fn linear_to_srgb8(x: f32) -> u8 {

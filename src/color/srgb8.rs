@@ -3,10 +3,10 @@
 //! [`encode`] returns, for every `f32`, the nearest integer to 255 · sRGB(x) (halves round up),
 //! where sRGB is the IEC 61966-2-1 transfer function evaluated exactly (the thresholds were
 //! found by bisection over the `f32` bit patterns against that function in `f64`; the unit
-//! test `thresholds_are_the_f64_decision_points` finds them again). A table of where each code
-//! starts, indexed by the exponent and six leading mantissa bits, leaves at most two
-//! thresholds to compare, so an encoding is about a dozen integer instructions where the
-//! formula costs a `powf`.
+//! test `thresholds_are_the_f64_decision_points` finds them again). A second table, of the code
+//! at the start of each bucket of floats (a bucket: one exponent and six leading mantissa
+//! bits), leaves at most two thresholds to compare, so an encoding is about twenty
+//! instructions where the formula costs a `powf`.
 
 /// `THRESHOLDS[k]` is the bit pattern of the smallest `f32` whose code is `k + 1`; the last
 /// entry is a sentinel above every finite and infinite positive `f32`.
@@ -278,36 +278,53 @@ const FIRST: u32 = THRESHOLDS[0] >> SHIFT;
 const BUCKETS: usize = ((THRESHOLDS[254] >> SHIFT) - FIRST + 1) as usize;
 
 /// `START[i]` is the number of thresholds at or below the smallest `f32` of bucket `FIRST + i`,
-/// which is the code of that float. Built at compile time, which also checks that no bucket
-/// holds more than two thresholds (the two steps of [`encode`]) and that the table ascends.
-const START: [u8; BUCKETS] = {
-    let mut start = [0u8; BUCKETS];
+/// which is the code of that float. Built at compile time by [`starts`], so a threshold table
+/// that does not ascend or puts more than two thresholds in one bucket (the two steps of
+/// [`encode`]) does not compile.
+const START: [u8; BUCKETS] = match starts(&THRESHOLDS) {
+    Ok(start) => start,
+    Err(Unusable::NotAscending) => panic!("the thresholds must ascend"),
+    Err(Unusable::ThreeInABucket) => panic!("a bucket may hold at most two thresholds"),
+};
+
+/// Why a threshold table cannot serve [`encode`].
+#[derive(Debug, PartialEq)]
+enum Unusable {
+    NotAscending,
+    ThreeInABucket,
+}
+
+/// The bucket table of `thresholds` (the first 255 entries; the buckets are those of
+/// [`THRESHOLDS`]' first and last entries), or why it cannot serve [`encode`].
+const fn starts(thresholds: &[u32; 256]) -> Result<[u8; BUCKETS], Unusable> {
     let mut k = 1;
     while k < 255 {
-        assert!(
-            THRESHOLDS[k - 1] < THRESHOLDS[k],
-            "the thresholds must ascend"
-        );
+        if thresholds[k - 1] >= thresholds[k] {
+            return Err(Unusable::NotAscending);
+        }
         k += 1;
     }
+    let mut start = [0u8; BUCKETS];
     let mut i = 0;
     let mut k = 0usize;
     while i < BUCKETS {
         let lo = (FIRST + i as u32) << SHIFT;
         let hi = lo + (1 << SHIFT);
-        while k < 255 && THRESHOLDS[k] <= lo {
+        while k < 255 && thresholds[k] <= lo {
             k += 1;
         }
         start[i] = k as u8;
         let mut inside = 0;
-        while k + inside < 255 && THRESHOLDS[k + inside] < hi {
+        while k + inside < 255 && thresholds[k + inside] < hi {
             inside += 1;
         }
-        assert!(inside <= 2, "a bucket may hold at most two thresholds");
+        if inside > 2 {
+            return Err(Unusable::ThreeInABucket);
+        }
         i += 1;
     }
-    start
-};
+    Ok(start)
+}
 
 /// Returns the nearest integer to 255 · sRGB(x) for `x` clamped to \[0, 1\], halves rounded up
 /// (the tone map of [`Rgb::to_srgb8`](super::Rgb::to_srgb8)). NaN, zero, negative values and
@@ -376,6 +393,31 @@ mod tests {
             assert_eq!(encode(x), reference(x), "x = {x:e} ({b:#x})");
             b += 1021;
         }
+    }
+
+    #[test]
+    fn the_bucket_table_refuses_what_encode_could_not_use() {
+        assert_eq!(starts(&THRESHOLDS), Ok(START));
+        // Three thresholds in the first one's bucket.
+        let mut three = THRESHOLDS;
+        three[1] = three[0] + 1;
+        three[2] = three[0] + 2;
+        assert_eq!(starts(&three), Err(Unusable::ThreeInABucket));
+        // Two are fine (five buckets of the real table hold two).
+        let mut two = THRESHOLDS;
+        two[1] = two[0] + 1;
+        assert!(starts(&two).is_ok());
+        // The last bucket too.
+        let mut last = THRESHOLDS;
+        last[252] = last[254] - 2;
+        last[253] = last[254] - 1;
+        assert_eq!(starts(&last), Err(Unusable::ThreeInABucket));
+        let mut swapped = THRESHOLDS;
+        swapped.swap(100, 101);
+        assert_eq!(starts(&swapped), Err(Unusable::NotAscending));
+        let mut equal = THRESHOLDS;
+        equal[254] = equal[253];
+        assert_eq!(starts(&equal), Err(Unusable::NotAscending));
     }
 
     #[test]
