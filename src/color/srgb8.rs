@@ -407,6 +407,11 @@ mod tests {
         let mut two = THRESHOLDS;
         two[1] = two[0] + 1;
         assert!(starts(&two).is_ok());
+        // A threshold on the next bucket's first float belongs to that bucket.
+        let mut edge = two;
+        edge[2] = ((THRESHOLDS[0] >> SHIFT) + 1) << SHIFT;
+        assert!(edge[2] > edge[1] && edge[2] < edge[3]);
+        assert!(starts(&edge).is_ok());
         // The last bucket too.
         let mut last = THRESHOLDS;
         last[252] = last[254] - 2;
