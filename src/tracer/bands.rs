@@ -88,15 +88,12 @@ impl<Sh: Shader> Tracer<Sh> {
     ) {
         let Some(bands) = &self.bands else { return };
         acc.counters.splits += 1;
-        let entered;
-        let media = if f.entering {
-            entered = node
-                .media
-                .pushed(inside(m, ctx.scene.materials(), f.material));
-            &entered
-        } else {
-            node.media.popped()
-        };
+        let mut entered = None;
+        let media = node.media.beyond(
+            f.entering,
+            || inside(m, ctx.scene.materials(), f.material),
+            &mut entered,
+        );
         let depth = node.depth + 1;
         for band in bands.as_slice() {
             let g = Self::band_geometry(m, f, node, band.wavelength);

@@ -112,6 +112,24 @@ impl<'a> Media<'a> {
     pub(super) fn popped(&'a self) -> &'a Self {
         self.below.unwrap_or(self)
     }
+
+    /// The list beyond a surface that a transmitted ray crosses: with the medium `inner`
+    /// returns pushed when the ray enters, without the head when it leaves. A pushed head is
+    /// kept in `slot`, which the caller owns (it lives in the caller's stack frame, as long as
+    /// the child that uses it).
+    #[inline(always)]
+    pub(super) fn beyond(
+        &'a self,
+        entering: bool,
+        inner: impl FnOnce() -> Level<'a>,
+        slot: &'a mut Option<Self>,
+    ) -> &'a Self {
+        if entering {
+            slot.insert(self.pushed(inner()))
+        } else {
+            self.popped()
+        }
+    }
 }
 
 /// The medium inside `m`, material `id` of `materials`, as a ray entering it pushes it (ln Tt

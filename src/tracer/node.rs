@@ -284,15 +284,12 @@ impl<Sh: Shader> Tracer<Sh> {
         if !wt.is_black()
             && let Some(t) = below_surface(weights.refracted, g, ng)
         {
-            let entered;
-            let media = if f.entering {
-                entered = node
-                    .media
-                    .pushed(inside(m, ctx.scene.materials(), f.material));
-                &entered
-            } else {
-                node.media.popped()
-            };
+            let mut entered = None;
+            let media = node.media.beyond(
+                f.entering,
+                || inside(m, ctx.scene.materials(), f.material),
+                &mut entered,
+            );
             let child = Node {
                 ray: Ray::child(origins.get(f, false), t, RayKind::Transmission, depth),
                 kind: RayKind::Transmission,
