@@ -12,6 +12,7 @@
 //! `cargo test -p hall-tools --test ffi` (built by the `tools` package, which has proptest); under
 //! Miri the property tests run a handful of cases and the rendered image is a few pixels.
 
+mod common;
 use core::cell::Cell;
 use core::ffi::{CStr, c_void};
 use core::mem::offset_of;
@@ -648,7 +649,11 @@ fn primary(origin: Vec3, direction: Vec3) -> hall_ray {
 // Pure helpers and local shading beside their Rust twins.
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 6 } else { 3000 }))]
+    #![proptest_config(ProptestConfig {
+        max_global_rejects: common::global_rejects(),
+        max_local_rejects: common::local_rejects(),
+        ..ProptestConfig::with_cases(if cfg!(miri) { 6 } else { common::cases(3000) })
+    })]
 
     #[test]
     fn vector_helpers_never_panic_and_keep_their_promises(v in any_vec3(), l in any_vec3(), n in any_vec3(), eta_i in any_f32(), eta_t in any_f32(), null in any::<bool>()) {
@@ -1233,7 +1238,11 @@ fn twin_batch(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 6 } else { 5000 }))]
+    #![proptest_config(ProptestConfig {
+        max_global_rejects: common::global_rejects(),
+        max_local_rejects: common::local_rejects(),
+        ..ProptestConfig::with_cases(if cfg!(miri) { 6 } else { common::cases(5000) })
+    })]
 
     #[test]
     fn traces_never_panic_and_match_the_rust_tracer(

@@ -7,6 +7,7 @@
 //!
 //! Tolerances are stated in units of `EPS` = f32::EPSILON (2⁻²³, two rounding errors).
 
+mod common;
 use glam::Vec3;
 use hall::fresnel::{f0_from_indices, fresnel_dielectric, fresnel_schlick_dielectric};
 use hall::shading::{self, LightTerms, PowerMethod};
@@ -20,7 +21,11 @@ const EPS: f32 = f32::EPSILON;
 const CASES: u32 = 4096;
 
 fn config() -> ProptestConfig {
-    ProptestConfig::with_cases(CASES)
+    ProptestConfig {
+        max_global_rejects: common::global_rejects(),
+        max_local_rejects: common::local_rejects(),
+        ..ProptestConfig::with_cases(common::cases(CASES))
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -269,7 +274,7 @@ proptest! {
 
 proptest! {
     // TIR rejections in the there-and-back test: counted as rejects, not passes.
-    #![proptest_config(ProptestConfig { max_global_rejects: 4 * CASES, ..config() })]
+    #![proptest_config(ProptestConfig { max_global_rejects: 4 * common::cases(CASES), ..config() })]
 
     /// η_i sin θ_i = η_t sin θ_t; T is unit, on the far side of the surface from V, and in
     /// the plane of N and V with its tangential part along −V's.
@@ -457,7 +462,7 @@ proptest! {
 
 proptest! {
     // TIR rejections (β < 1) in the H' peak test: counted as rejects, not passes.
-    #![proptest_config(ProptestConfig { max_global_rejects: 4 * CASES, ..config() })]
+    #![proptest_config(ProptestConfig { max_global_rejects: 4 * common::cases(CASES), ..config() })]
 
     /// H makes equal angles with L and V and lies in their plane. Near L = −V the sum L + V is
     /// short and its direction carries an error of about ε/|L + V|, hence the tolerance.
