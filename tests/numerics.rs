@@ -9,6 +9,7 @@
 //! direction, a non-unit direction, or a NaN `t_max` (`t_max` may be +∞ for closest-hit rays,
 //! and for shadow rays only toward a directional light).
 
+mod common;
 use core::cell::{Cell, RefCell};
 use core::ffi::c_void;
 use core::marker::PhantomData;
@@ -61,7 +62,9 @@ fn deep() -> Settings {
 
 fn config(cases: u32) -> ProptestConfig {
     ProptestConfig {
-        cases,
+        cases: common::cases(cases),
+        max_global_rejects: common::global_rejects(),
+        max_local_rejects: common::local_rejects(),
         // No regression file: this target must not write into tests/.
         failure_persistence: None,
         ..ProptestConfig::default()
@@ -186,12 +189,15 @@ impl<S: Scene + ?Sized> Scene for Wrapped<'_, S> {
             if !in_range(h.point) {
                 self.out_of_range.set(true);
             }
-            // The magnitudes check_hit measures a bound against.
+            // The magnitudes check_hit measures a bound against, capped as it caps them: a
+            // shadow ray's walk from a point near 1e29 can reach past MAX_COORDINATE, and an
+            // uncapped "within" bound was then refused (found by a soak run, 25× the cases).
             let scale = h
                 .point
                 .abs()
                 .max_element()
-                .max(ray.origin.abs().max_element() + h.t);
+                .max(ray.origin.abs().max_element() + h.t)
+                .min(MAX_COORDINATE);
             h.error = match self.bound {
                 Bound::Keep => h.error,
                 Bound::Zero => 0.0,
@@ -2307,6 +2313,35 @@ fn run_case<Sh: Shader>(
     let bad = w.check.problems();
     prop_assert!(bad.is_empty(), "rays no scene may see: {bad:#?}");
     Ok(())
+}
+
+/// A shadow ray's walk from far out reaches past MAX_COORDINATE (|origin| + t = 1.6e30 with
+/// the hit point at 8e29, in range): a bound of MAX_RELATIVE_ERROR times the capped reach
+/// passes the walk's check, one just above is refused. The soak run that found the property
+/// tests' wrapper measuring bounds against the uncapped reach failed here; the library was right.
+#[test]
+fn the_walk_measures_bounds_against_the_capped_reach() {
+    let scene = ListScene {
+        solids: Vec::new(),
+        shapes: vec![Shape::Plane(Plane::infinite(
+            Vec3::new(0.0, -8e29, 0.0),
+            Vec3::Y,
+            Surface::Uniform(0),
+        ))],
+        materials: Materials::new(vec![Material::default()]).unwrap(),
+        lights: Lights::new(vec![]).unwrap(),
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::BLACK),
+    };
+    let ray = Ray::shadow(Vec3::new(0.0, 8e29, 0.0), Vec3::NEG_Y, f32::INFINITY, 0);
+    let hit = scene.intersect(&ray).expect("the plane");
+    assert!(in_range(hit.point) && ray.origin.y + hit.t > MAX_COORDINATE);
+    let walk = |bound| {
+        occlusion_by_closest_hit(&Wrapped::with(&scene, bound, false), &ray, Offset::Robust)
+    };
+    assert_eq!(walk(Bound::Within(MAX_RELATIVE_ERROR)), Ok(Rgb::BLACK));
+    let above = f32::from_bits(MAX_RELATIVE_ERROR.to_bits() + 1);
+    assert_eq!(walk(Bound::Beyond(above)), Err(Problem::HitErrorBound));
 }
 
 // 256 cases each (budget 4096, so a depth-32 tree stays small).
