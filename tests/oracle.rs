@@ -26,6 +26,7 @@
 //! this file, for proptest) to print the measured maximum errors and the largest error/bound
 //! ratios.
 
+mod common;
 use glam::{DVec3, Vec3};
 use hall::reference::{self as r, Attenuation64, Fresnel64, Material64, Rgb64};
 use hall::{
@@ -383,7 +384,13 @@ fn fresnel_sens(f: &Fresnel64, c: f64, dc: f64, ei: f64, et: f64, trans: bool) -
 }
 
 /// Largest change of the refracted direction when the relative index moves by 4ε (this is the
-/// critical-angle widening: it grows like ε/cos θt, up to sqrt(ε) at grazing transmission).
+/// critical-angle widening: it grows like ε/cos θt, up to sqrt(ε) at grazing transmission),
+/// plus what the f32 cosine's rounding does to cos θt: the f32 code takes
+/// cos θt = sqrt(1 − η²(1 − c²)) from its own c = N·V, whose three products and two sums are
+/// off by up to 2ε, and dc moves cos θt by η²·c·dc / cos θt (up to T's normal part, as past
+/// the critical angle). Near the critical angle that is the larger term: a soak run (400 times
+/// the cases) found a Phong transmitted lobe 4.4 % over the bound without it (η 2.9, θi 18.7°,
+/// cos θt 0.37, n' 31).
 fn refract_sens(v: DVec3, n: DVec3, ei: f64, et: f64) -> f64 {
     let Some(t) = r::refract(v, n, ei, et) else {
         return 0.0;
@@ -397,7 +404,13 @@ fn refract_sens(v: DVec3, n: DVec3, ei: f64, et: f64) -> f64 {
             None => m = m.max(2.0 * t.dot(n).abs()),
         }
     }
-    2.0 * m
+    let (c, eta, cos_t) = (v.dot(n).abs().min(1.0), ei / et, t.dot(n).abs());
+    let dc = if cos_t > 0.0 {
+        (eta * eta * c * 2.0 * EPS / cos_t).min(2.0 * cos_t)
+    } else {
+        0.0
+    };
+    2.0 * m + dc
 }
 
 /// Error of a lobe x^n from an error `dx` in x: n·x^(n−1)·dx, with x^(n−1) = lobe^(1−1/n).
@@ -1022,7 +1035,11 @@ fn uniforms() -> impl Strategy<Value = Vec<f64>> {
 macro_rules! oracle_props {
     ($($name:ident => $f:expr;)*) => {
         proptest! {
-            #![proptest_config(ProptestConfig::with_cases(CASES))]
+            #![proptest_config(ProptestConfig {
+                max_global_rejects: common::global_rejects(),
+                max_local_rejects: common::local_rejects(),
+                ..ProptestConfig::with_cases(common::cases(CASES))
+            })]
             $(
                 #[test]
                 fn $name(u in uniforms()) {
