@@ -950,7 +950,10 @@ struct hall_vec3 hall_half_vector(struct hall_vec3 v, struct hall_vec3 l);
 
 // Returns the mirror direction R = 2(N·V)N − V, pointing away from the surface like `v`, of
 // `v`'s length. `n` is normalized here (a zero or non-finite `n` gives the zero vector); `v` may
-// have any finite length (up to FLT_MAX: no overflow). NaN in `v` gives NaN components.
+// have any finite length up to FLT_MAX with no overflow. Finite components whose length is
+// above FLT_MAX can have a mirror image that no float holds (a component beyond FLT_MAX): each
+// such component saturates at ±FLT_MAX, so finite input never gives an infinity. NaN in `v`
+// gives NaN components.
 struct hall_vec3 hall_reflect(struct hall_vec3 v, struct hall_vec3 n);
 
 // Computes the Snell transmission direction for `v` (pointing away from the surface, into the

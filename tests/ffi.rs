@@ -17,6 +17,7 @@ use core::cell::Cell;
 use core::ffi::{CStr, c_void};
 use core::mem::offset_of;
 use core::ptr::{self, NonNull};
+use glam::DVec3;
 use hall::ffi::*;
 use hall::scene::occlusion_by_closest_hit;
 use hall::shapes::{self, Camera, ListScene};
@@ -676,9 +677,11 @@ proptest! {
             prop_assert_eq!(bits3(r.into()), bits3(twin));
         } else {
             // Beyond 1e30 hall reflects v scaled by a power of two (the direct formula would
-            // overflow near FLT_MAX): finite, of |v|'s length, along the f64 reflection.
+            // overflow near FLT_MAX): finite, of |v|'s length, along the f64 reflection, with a
+            // component that no float holds (|v| above FLT_MAX) saturated at ±FLT_MAX.
             let (v64, n64) = (rv.as_dvec3(), normalize(rn).unwrap().as_dvec3());
-            let want = 2.0 * n64.dot(v64) * n64 - v64;
+            let max = f64::from(f32::MAX);
+            let want = (2.0 * n64.dot(v64) * n64 - v64).clamp(DVec3::splat(-max), DVec3::splat(max));
             let got = Vec3::from(r).as_dvec3();
             prop_assert!(finite3(r));
             prop_assert!((got - want).length() <= 1e-6 * v64.length(), "{:?} vs {:?}", got, want);

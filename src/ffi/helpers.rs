@@ -24,7 +24,10 @@ pub extern "C" fn hall_half_vector(v: hall_vec3, l: hall_vec3) -> hall_vec3 {
 
 /// Returns the mirror direction R = 2(N·V)N − V, pointing away from the surface like `v`, of
 /// `v`'s length. `n` is normalized here (a zero or non-finite `n` gives the zero vector); `v` may
-/// have any finite length (up to FLT_MAX: no overflow). NaN in `v` gives NaN components.
+/// have any finite length up to FLT_MAX with no overflow. Finite components whose length is
+/// above FLT_MAX can have a mirror image that no float holds (a component beyond FLT_MAX): each
+/// such component saturates at ±FLT_MAX, so finite input never gives an infinity. NaN in `v`
+/// gives NaN components.
 #[unsafe(no_mangle)]
 pub extern "C" fn hall_reflect(v: hall_vec3, n: hall_vec3) -> hall_vec3 {
     guard(hall_vec3::default(), || {
@@ -38,7 +41,9 @@ pub extern "C" fn hall_reflect(v: hall_vec3, n: hall_vec3) -> hall_vec3 {
         let m = v.abs().max_element();
         if m > 1e30 && m.is_finite() {
             let s = f32::from_bits((m.to_bits() >> 23) << 23); // the power of two ≤ m
-            return (optics::reflect(v / s, n) * s).into();
+            // Scaling back can overflow only where |v| > FLT_MAX: saturate (NaN stays NaN).
+            let r = optics::reflect(v / s, n) * s;
+            return r.map(|c| c.clamp(-f32::MAX, f32::MAX)).into();
         }
         optics::reflect(v, n).into()
     })
