@@ -387,9 +387,12 @@ fn fresnel_sens(f: &Fresnel64, c: f64, dc: f64, ei: f64, et: f64, trans: bool) -
 /// critical-angle widening: it grows like ε/cos θt, up to sqrt(ε) at grazing transmission),
 /// plus what the f32 cosine's rounding does to cos θt: the f32 code takes
 /// cos θt = sqrt(1 − η²(1 − c²)) from its own c = N·V, whose three products and two sums are
-/// off by up to 2ε, and dc moves cos θt by η²·c·dc / cos θt (up to T's normal part, as past
-/// the critical angle). Near the critical angle that is the larger term: a soak run (400 times
-/// the cases) found a Phong transmitted lobe 4.4 % over the bound without it (η 2.9, θi 18.7°,
+/// off by up to 2ε, and that moves cos²θt by up to b = 2η²·c·2ε, so cos θt by the larger of
+/// cos θt − sqrt(cos²θt − b) and sqrt(cos²θt + b) − cos θt (to first order η²·c·2ε / cos θt;
+/// all of cos θt where the f32 side may see total internal reflection). The tangential part
+/// moves the other way and by less for η ≥ 1, and by at most 2ε for η < 1, within the 8ε the
+/// callers add. Near the critical angle this is the larger term: a soak run (400 times the
+/// cases) found a Phong transmitted lobe 4.4 % over the bound without it (η 2.9, θi 18.7°,
 /// cos θt 0.37, n' 31).
 fn refract_sens(v: DVec3, n: DVec3, ei: f64, et: f64) -> f64 {
     let Some(t) = r::refract(v, n, ei, et) else {
@@ -405,12 +408,18 @@ fn refract_sens(v: DVec3, n: DVec3, ei: f64, et: f64) -> f64 {
         }
     }
     let (c, eta, cos_t) = (v.dot(n).abs().min(1.0), ei / et, t.dot(n).abs());
-    let dc = if cos_t > 0.0 {
-        (eta * eta * c * 2.0 * EPS / cos_t).min(2.0 * cos_t)
-    } else {
-        0.0
-    };
-    2.0 * m + dc
+    let b = 4.0 * eta * eta * c * EPS;
+    let down = cos_t - (cos_t * cos_t - b).max(0.0).sqrt();
+    let up = (cos_t * cos_t + b).sqrt() - cos_t;
+    2.0 * m + down.max(up)
+}
+
+/// How far the f32 sin²θt may lie from the f64 one: 8ε, plus the f32 cosine's rounding (2ε),
+/// which moves η²(1 − c²) by up to 4η²·c·ε. Within this of 1 the two sides may disagree about
+/// total internal reflection.
+fn tir_window(v: DVec3, n: DVec3, ei: f64, et: f64) -> f64 {
+    let (c, eta) = (v.dot(n).abs().min(1.0), ei / et);
+    8.0 * EPS + 4.0 * eta * eta * c * EPS
 }
 
 /// Error of a lobe x^n from an error `dx` in x: n·x^(n−1)·dx, with x^(n−1) = lobe^(1−1/n).
@@ -507,7 +516,7 @@ fn check_refract(u: &mut U) -> Check {
         }
         (None, None) => {}
         // The TIR decision may differ only within rounding of sin²θt = 1.
-        _ if (s2 - 1.0).abs() <= 8.0 * EPS => {}
+        _ if (s2 - 1.0).abs() <= tir_window(d(v), d(n), ei.into(), et.into()) => {}
         _ => c.fail(),
     }
     c
@@ -1170,6 +1179,18 @@ fn bounds_are_tight_enough_to_catch_bugs() {
     let t = r::refract(vd, nd, 1.0, 1.52).unwrap();
     let t_swapped = r::refract(vd, nd, 1.52, 1.0).unwrap();
     assert!((t - t_swapped).length() > 1e3 * 8.0 * EPS * 2.0);
+    // The refracted direction's bound stays a few ε at an ordinary angle, and near the
+    // critical angle (the soak run's case: leaving an index of 2.9 at 18.7°, cos θt 0.37) it
+    // grows, but stays far below what a wrong ratio of the indices does there.
+    let sens = refract_sens(vd, nd, 1.0, 1.52);
+    assert!(sens > 0.0 && sens < 16.0 * EPS, "{sens:e}");
+    let vc = DVec3::new(18.7f64.to_radians().sin(), 0.0, 18.7f64.to_radians().cos());
+    let (hi, lo) = (2.9, 1.00029);
+    let near = refract_sens(vc, nd, hi, lo);
+    let tc = r::refract(vc, nd, hi, lo).unwrap();
+    let wrong = r::refract(vc, nd, hi * (1.0 + 1e-3), lo).unwrap();
+    assert!(near > 16.0 * EPS && near < 128.0 * EPS, "{near:e}");
+    assert!((tc - wrong).length() > 10.0 * near, "{near:e}");
     // The transmission Fresnel taken the wrong way (eta_v → eta_t instead of eta_t → eta_v)
     // at the transmitted highlight's cosine is visibly different too.
     let tr = r::refract(vd, nd, 1.0, 1.52).unwrap();
