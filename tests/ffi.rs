@@ -651,8 +651,8 @@ fn primary(origin: Vec3, direction: Vec3) -> hall_ray {
 
 proptest! {
     #![proptest_config(ProptestConfig {
-        max_global_rejects: common::global_rejects(),
-        max_local_rejects: common::local_rejects(),
+        max_global_rejects: common::cases(ProptestConfig::default().max_global_rejects),
+        max_local_rejects: common::cases(ProptestConfig::default().max_local_rejects),
         ..ProptestConfig::with_cases(if cfg!(miri) { 6 } else { common::cases(3000) })
     })]
 
@@ -1242,8 +1242,8 @@ fn twin_batch(
 
 proptest! {
     #![proptest_config(ProptestConfig {
-        max_global_rejects: common::global_rejects(),
-        max_local_rejects: common::local_rejects(),
+        max_global_rejects: common::cases(ProptestConfig::default().max_global_rejects),
+        max_local_rejects: common::cases(ProptestConfig::default().max_local_rejects),
         ..ProptestConfig::with_cases(if cfg!(miri) { 6 } else { common::cases(5000) })
     })]
 

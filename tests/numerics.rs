@@ -60,11 +60,16 @@ fn deep() -> Settings {
     }
 }
 
+/// `cases` cases, scaled by `HALL_PROPTEST_SCALE` ([`exact`] takes them as given).
 fn config(cases: u32) -> ProptestConfig {
+    exact(common::cases(cases))
+}
+
+fn exact(cases: u32) -> ProptestConfig {
     ProptestConfig {
-        cases: common::cases(cases),
-        max_global_rejects: common::global_rejects(),
-        max_local_rejects: common::local_rejects(),
+        cases,
+        max_global_rejects: common::cases(ProptestConfig::default().max_global_rejects),
+        max_local_rejects: common::cases(ProptestConfig::default().max_local_rejects),
         // No regression file: this target must not write into tests/.
         failure_persistence: None,
         ..ProptestConfig::default()
@@ -1810,6 +1815,24 @@ fn hall_reflect_of_f32_max_is_exact() {
     assert_eq!(hall_reflect(v, n), v);
 }
 
+/// Finite components whose length is above FLT_MAX (here 3.54e38) can have a mirror image
+/// beyond any float (R's x is 3.47e38): that component saturates at FLT_MAX, the others are
+/// the f64 reflection's (a soak run of tests/ffi.rs found this overflowing to +∞).
+#[test]
+fn hall_reflect_beyond_f32_max_saturates() {
+    let v = Vec3::new(-1.223_371_4e38, 0.0, 3.323_811_3e38);
+    let n = Vec3::new(-1.728_109_6, 0.0, -3.123_774_8);
+    let (v64, n64) = (d3(v), d3(n).normalize());
+    let want = 2.0 * n64.dot(v64) * n64 - v64;
+    assert!(want.x > f64::from(f32::MAX));
+    let r = Vec3::from(hall_reflect(v.into(), n.into()));
+    assert_eq!((r.x, r.y), (f32::MAX, 0.0));
+    assert!(
+        (f64::from(r.z) - want.z).abs() <= 1e-5 * want.z.abs(),
+        "{r} vs {want}"
+    );
+}
+
 fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f32> {
     let (lo32, hi32) = (lo as f32, (hi as f32).min(f32::MAX));
     (lo.ln()..hi.ln()).prop_map(move |x| (x.exp() as f32).clamp(lo32, hi32))
@@ -2267,12 +2290,13 @@ fn run_property(
     test: impl Fn(Case, &RefCell<Stats>) -> Result<(), TestCaseError>,
 ) {
     let stats = RefCell::new(Stats::default());
-    // NUMERICS_CASES=n runs n cases instead (a longer hunt).
-    let cases = std::env::var("NUMERICS_CASES")
+    // NUMERICS_CASES=n runs n cases instead (a longer hunt; HALL_PROPTEST_SCALE then does not
+    // multiply them).
+    let config = std::env::var("NUMERICS_CASES")
         .ok()
         .and_then(|n| n.parse().ok())
-        .unwrap_or(cases);
-    let mut runner = proptest::test_runner::TestRunner::new(config(cases));
+        .map_or_else(|| config(cases), exact);
+    let mut runner = proptest::test_runner::TestRunner::new(config);
     let result = runner.run(&case(), |case| {
         stats.borrow_mut().cases += 1;
         test(case, &stats)
@@ -2315,8 +2339,8 @@ fn run_case<Sh: Shader>(
     Ok(())
 }
 
-/// A shadow ray's walk from far out reaches past MAX_COORDINATE (|origin| + t = 1.6e30 with
-/// the hit point at 8e29, in range): a bound of MAX_RELATIVE_ERROR times the capped reach
+/// A shadow ray's walk from far out reaches past MAX_COORDINATE (from 8e29 to a hit at −8e29,
+/// in range: t = 1.6e30, |origin| + t = 2.4e30): a bound of MAX_RELATIVE_ERROR times the capped reach
 /// passes the walk's check, one just above is refused. The soak run that found the property
 /// tests' wrapper measuring bounds against the uncapped reach failed here; the library was right.
 #[test]

@@ -1045,8 +1045,8 @@ macro_rules! oracle_props {
     ($($name:ident => $f:expr;)*) => {
         proptest! {
             #![proptest_config(ProptestConfig {
-                max_global_rejects: common::global_rejects(),
-                max_local_rejects: common::local_rejects(),
+                max_global_rejects: common::cases(ProptestConfig::default().max_global_rejects),
+                max_local_rejects: common::cases(ProptestConfig::default().max_local_rejects),
                 ..ProptestConfig::with_cases(common::cases(CASES))
             })]
             $(

@@ -22,8 +22,8 @@ const CASES: u32 = 4096;
 
 fn config() -> ProptestConfig {
     ProptestConfig {
-        max_global_rejects: common::global_rejects(),
-        max_local_rejects: common::local_rejects(),
+        max_global_rejects: common::cases(ProptestConfig::default().max_global_rejects),
+        max_local_rejects: common::cases(ProptestConfig::default().max_local_rejects),
         ..ProptestConfig::with_cases(common::cases(CASES))
     }
 }
@@ -274,7 +274,7 @@ proptest! {
 
 proptest! {
     // TIR rejections in the there-and-back test: counted as rejects, not passes.
-    #![proptest_config(ProptestConfig { max_global_rejects: 4 * common::cases(CASES), ..config() })]
+    #![proptest_config(ProptestConfig { max_global_rejects: common::cases(CASES).saturating_mul(4), ..config() })]
 
     /// η_i sin θ_i = η_t sin θ_t; T is unit, on the far side of the surface from V, and in
     /// the plane of N and V with its tangential part along −V's.
@@ -462,7 +462,7 @@ proptest! {
 
 proptest! {
     // TIR rejections (β < 1) in the H' peak test: counted as rejects, not passes.
-    #![proptest_config(ProptestConfig { max_global_rejects: 4 * common::cases(CASES), ..config() })]
+    #![proptest_config(ProptestConfig { max_global_rejects: common::cases(CASES).saturating_mul(4), ..config() })]
 
     /// H makes equal angles with L and V and lies in their plane. Near L = −V the sum L + V is
     /// short and its direction carries an error of about ε/|L + V|, hence the tolerance.

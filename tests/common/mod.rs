@@ -133,7 +133,10 @@ pub fn run(exe: &Path, args: &[&str]) -> String {
 
 /// `n` property-test cases, or `n` times `HALL_PROPTEST_SCALE` when that is set to a positive
 /// integer: a soak run of the property tests (docs/testing.md), which fix their case counts
-/// in code and so ignore proptest's own `PROPTEST_CASES`.
+/// in code and so ignore proptest's own `PROPTEST_CASES`. The tests scale proptest's limits on
+/// rejected cases the same way (its defaults, or `PROPTEST_MAX_GLOBAL_REJECTS` and
+/// `PROPTEST_MAX_LOCAL_REJECTS`), so that a long run of a test that filters its inputs does
+/// not abort on the absolute limits.
 pub fn cases(n: u32) -> u32 {
     match std::env::var("HALL_PROPTEST_SCALE")
         .ok()
@@ -142,16 +145,4 @@ pub fn cases(n: u32) -> u32 {
         Some(k) if k > 0 => n.saturating_mul(k),
         _ => n,
     }
-}
-
-/// Proptest's default limit of rejected cases (1,024) scaled as [`cases`] scales the cases, so
-/// that a soak run of a test that filters its inputs does not abort on the absolute limit.
-pub fn global_rejects() -> u32 {
-    cases(1024)
-}
-
-/// Proptest's default limit of values its strategies' filters reject (65,536), scaled the same
-/// way.
-pub fn local_rejects() -> u32 {
-    cases(65_536)
 }
