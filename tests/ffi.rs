@@ -646,15 +646,21 @@ fn primary(origin: Vec3, direction: Vec3) -> hall_ray {
     }
 }
 
+/// `cases` property-test cases (6 under Miri), scaled with proptest's reject limits by
+/// `HALL_PROPTEST_SCALE` for a soak run.
+fn config(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        max_global_rejects: common::cases(ProptestConfig::default().max_global_rejects),
+        max_local_rejects: common::cases(ProptestConfig::default().max_local_rejects),
+        ..ProptestConfig::with_cases(if cfg!(miri) { 6 } else { common::cases(cases) })
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Pure helpers and local shading beside their Rust twins.
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        max_global_rejects: common::cases(ProptestConfig::default().max_global_rejects),
-        max_local_rejects: common::cases(ProptestConfig::default().max_local_rejects),
-        ..ProptestConfig::with_cases(if cfg!(miri) { 6 } else { common::cases(3000) })
-    })]
+    #![proptest_config(config(3000))]
 
     #[test]
     fn vector_helpers_never_panic_and_keep_their_promises(v in any_vec3(), l in any_vec3(), n in any_vec3(), eta_i in any_f32(), eta_t in any_f32(), null in any::<bool>()) {
@@ -1241,11 +1247,7 @@ fn twin_batch(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        max_global_rejects: common::cases(ProptestConfig::default().max_global_rejects),
-        max_local_rejects: common::cases(ProptestConfig::default().max_local_rejects),
-        ..ProptestConfig::with_cases(if cfg!(miri) { 6 } else { common::cases(5000) })
-    })]
+    #![proptest_config(config(5000))]
 
     #[test]
     fn traces_never_panic_and_match_the_rust_tracer(
