@@ -361,16 +361,6 @@ fn no_test_file_or_test_function_is_too_long_to_read_whole() {
 /// reader takes in a library function whole, as pbrt's are.
 const MAX_SRC_FN_LINES: usize = 100;
 
-/// TEMPORARY: the functions in src/ still over [`MAX_SRC_FN_LINES`], as (file, name, lines
-/// now), while the tracer is being reworked. The list can only shrink: an entry fails the test
-/// once its function is within the limit or gone (drop the entry) or longer than its recorded
-/// length (split it instead), and a function not listed here fails it when it is over the limit.
-/// Delete the list when it is empty.
-const LONG_SRC_FNS: [(&str, &str, usize); 2] = [
-    ("src/tree/tracer/lights.rs", "direct_light_gated", 122),
-    ("src/tree/tracer/node.rs", "trace_node", 115),
-];
-
 #[test]
 fn no_function_in_src_is_over_100_lines() {
     let root = common::root();
@@ -378,42 +368,16 @@ fn no_function_in_src_is_over_100_lines() {
     rust_files(&root.join("src"), &mut files);
     files.sort();
     let mut problems = Vec::new();
-    let mut listed_seen = Vec::new();
     for file in &files {
         let path = file.strip_prefix(root).unwrap().display().to_string();
         let source = std::fs::read_to_string(file).unwrap();
         for (name, lines) in function_lengths(&source) {
-            let listed = LONG_SRC_FNS
-                .iter()
-                .find(|&&(p, n, _)| p == path && n == name);
-            match listed {
-                Some(&(_, _, recorded)) => {
-                    listed_seen.push((path.clone(), name.clone()));
-                    if lines <= MAX_SRC_FN_LINES {
-                        problems.push(format!(
-                            "{path}: fn {name} is {lines} lines, within the limit: drop it from \
-                             LONG_SRC_FNS"
-                        ));
-                    } else if lines > recorded {
-                        problems.push(format!(
-                            "{path}: fn {name} grew to {lines} lines (LONG_SRC_FNS records \
-                             {recorded}): split it rather than raise the figure"
-                        ));
-                    }
-                }
-                None if lines > MAX_SRC_FN_LINES => problems.push(format!(
+            if lines > MAX_SRC_FN_LINES {
+                problems.push(format!(
                     "{path}: fn {name}, {lines} lines (at most {MAX_SRC_FN_LINES}): split it \
                      into helpers named for what each part computes"
-                )),
-                None => {}
+                ));
             }
-        }
-    }
-    for &(path, name, _) in &LONG_SRC_FNS {
-        if !listed_seen.iter().any(|(p, n)| p == path && n == name) {
-            problems.push(format!(
-                "{path}: fn {name} is in LONG_SRC_FNS but not in the file: drop the entry"
-            ));
         }
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));

@@ -135,26 +135,7 @@ impl<Sh: Shader> Tracer<Sh> {
         // Whether lights are cut (a light ε above 0, or a budget, +∞ here), read once.
         let cut = self.light_epsilon > 0.0;
         if lobes.diffuse_only() {
-            // Lights on the viewer's side only, each with the diffuse term alone: a loop with
-            // no highlight code in it (and so nothing but the shadow query called from it).
-            for light in ctx.scene.lights().as_slice() {
-                let Some(s) = light.sample(f.p) else { continue };
-                if !(g.n.dot(s.l) > 0.0) {
-                    continue;
-                }
-                let c = self.shader.diffuse_light_color(m, g, &s, Seal);
-                if c.is_black() || (cut && self.light_below_epsilon(w, c, &s, acc)) {
-                    continue;
-                }
-                let Some(vis) = self.shadow(ctx, f, node, origins, &s, acc, (gate, w, c)) else {
-                    continue;
-                };
-                color = color.add_nn(c.filtered(vis));
-                if B::ON {
-                    terms.diffuse_lights += c.filtered(vis);
-                }
-            }
-            return color;
+            return self.diffuse_lights(ctx, m, f, node, w, origins, terms, acc, gate, color);
         }
         // The floor below which the shader may cut a light unshaded: a light's weight is at
         // most max(w) · max_c(c) / max_c(I), so a color below the light ε over max(w) is below
@@ -195,23 +176,8 @@ impl<Sh: Shader> Tracer<Sh> {
                 self.light_cut_unshaded(&s, acc);
                 continue;
             }
-            let lt = if B::ON || spectral {
-                let mut lt = self.shader.light_terms(m, g, &s);
-                if spectral {
-                    lt.specular_transmission = self.band_highlight(m, f, node, &s);
-                }
-                lt
-            } else {
-                LightTerms::default()
-            };
-            let sum = if B::ON || spectral {
-                (lt.specular_reflection + lt.specular_transmission) + lt.diffuse
-            } else if !cut {
-                self.shader.light_color(m, g, &s, Seal)
-            } else if let Some(c) = self.shader.light_color_above(m, g, &s, floor, Seal) {
-                c
-            } else {
-                self.light_cut_unshaded(&s, acc);
+            let Some((lt, sum)) = self.unshadowed(m, f, node, &s, (spectral, cut, floor), acc)
+            else {
                 continue;
             };
             if sum.is_black() || (cut && self.light_below_epsilon(w, sum, &s, acc)) {
@@ -225,6 +191,83 @@ impl<Sh: Shader> Tracer<Sh> {
                 terms.specular_reflection_lights += lt.specular_reflection.filtered(vis);
                 terms.specular_transmission_lights += lt.specular_transmission.filtered(vis);
                 terms.diffuse_lights += lt.diffuse.filtered(vis);
+            }
+        }
+        color
+    }
+
+    /// The unshadowed terms of the light of sample `s` (all six only when the trace keeps them,
+    /// or through a dispersive interface, whose transmitted highlight is the bands' sum) and
+    /// their sum. `None` when the shader cut the light below `floor` unshaded (with the light
+    /// cut on, `cut`), counted as such.
+    #[inline(always)]
+    fn unshadowed<B: Breakdown>(
+        &self,
+        m: &Material,
+        f: &Frame,
+        node: &Node,
+        s: &LightSample,
+        (spectral, cut, floor): (bool, bool, f32),
+        acc: &mut Acc<B>,
+    ) -> Option<(LightTerms, Rgb)> {
+        let g = &f.g;
+        let lt = if B::ON || spectral {
+            let mut lt = self.shader.light_terms(m, g, s);
+            if spectral {
+                lt.specular_transmission = self.band_highlight(m, f, node, s);
+            }
+            lt
+        } else {
+            LightTerms::default()
+        };
+        let sum = if B::ON || spectral {
+            (lt.specular_reflection + lt.specular_transmission) + lt.diffuse
+        } else if !cut {
+            self.shader.light_color(m, g, s, Seal)
+        } else if let Some(c) = self.shader.light_color_above(m, g, s, floor, Seal) {
+            c
+        } else {
+            self.light_cut_unshaded(s, acc);
+            return None;
+        };
+        Some((lt, sum))
+    }
+
+    /// The light loop of a diffuse-only material (see [`Tracer::direct_light_gated`]): lights on
+    /// the viewer's side only, each with the diffuse term alone, added to `color` (the ambient).
+    /// A loop with no highlight code in it, and so nothing but the shadow query called from it.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn diffuse_lights<S: Scene + ?Sized, B: Breakdown, G: Gate>(
+        &self,
+        ctx: &Ctx<'_, S>,
+        m: &Material,
+        f: &Frame,
+        node: &Node,
+        w: Rgb,
+        origins: &mut Origins,
+        terms: &mut Terms,
+        acc: &mut Acc<B>,
+        gate: &mut G,
+        mut color: Rgb,
+    ) -> Rgb {
+        let g = &f.g;
+        let cut = self.light_epsilon > 0.0;
+        for light in ctx.scene.lights().as_slice() {
+            let Some(s) = light.sample(f.p) else { continue };
+            if !(g.n.dot(s.l) > 0.0) {
+                continue;
+            }
+            let c = self.shader.diffuse_light_color(m, g, &s, Seal);
+            if c.is_black() || (cut && self.light_below_epsilon(w, c, &s, acc)) {
+                continue;
+            }
+            let Some(vis) = self.shadow(ctx, f, node, origins, &s, acc, (gate, w, c)) else {
+                continue;
+            };
+            color = color.add_nn(c.filtered(vis));
+            if B::ON {
+                terms.diffuse_lights += c.filtered(vis);
             }
         }
         color

@@ -72,31 +72,8 @@ impl<Sh: Shader> Tracer<Sh> {
         acc: &mut Acc<B>,
         rec: &mut R,
     ) {
-        let c = &mut *acc.counters;
-        match node.kind {
-            RayKind::Primary => c.primary += 1,
-            RayKind::Reflection => c.reflection += 1,
-            RayKind::Transmission | RayKind::Shadow => c.transmission += 1,
-        }
-        c.deepest = c.deepest.max(node.depth);
+        let id = self.enter(node, acc, rec);
         let ray = &node.ray;
-        let id = if R::ENABLED {
-            rec.push(
-                node.parent,
-                TreeNode {
-                    wavelength: node.wavelength,
-                    ..TreeNode::new(
-                        node.kind,
-                        node.depth,
-                        node.weight,
-                        ray.origin,
-                        ray.direction,
-                    )
-                },
-            )
-        } else {
-            0
-        };
 
         // The hit stays where the scene returned it (checked in place, not moved into a
         // tuple).
@@ -112,23 +89,7 @@ impl<Sh: Shader> Tracer<Sh> {
             },
         };
         let (Some(hit), Some(material)) = (&answer, material) else {
-            if node.kind == RayKind::Transmission && node.media.below.is_some() {
-                // Inside a medium nothing can be missed: the host skipped an exit hit.
-                acc.counters.missed_inside += 1;
-            }
-            let b = self.background(ctx, ray.direction, node, acc);
-            let l = if node.clear() {
-                b
-            } else {
-                b.filtered(node.segment_attenuation(f32::INFINITY))
-            };
-            acc.add_leaf(node.kind, node.branch, node.weight.mul_nn(l));
-            if R::ENABLED {
-                rec.update(id, |n| {
-                    n.outcome = Outcome::Miss;
-                    n.returned = l;
-                });
-            }
+            self.miss(ctx, node, id, acc, rec);
             return;
         };
         acc.counters.nodes += 1;
@@ -179,6 +140,72 @@ impl<Sh: Shader> Tracer<Sh> {
             });
         }
         self.children(ctx, m, &f, node, w, &mut origins, id, acc, rec);
+    }
+
+    /// A node's start: its ray counted by kind, its depth in `deepest`, and (when recording)
+    /// its record, whose id is returned (0 when not recording).
+    #[inline(always)]
+    fn enter<B: Breakdown, R: Recorder>(
+        &self,
+        node: &Node,
+        acc: &mut Acc<B>,
+        rec: &mut R,
+    ) -> usize {
+        let c = &mut *acc.counters;
+        match node.kind {
+            RayKind::Primary => c.primary += 1,
+            RayKind::Reflection => c.reflection += 1,
+            RayKind::Transmission | RayKind::Shadow => c.transmission += 1,
+        }
+        c.deepest = c.deepest.max(node.depth);
+        if !R::ENABLED {
+            return 0;
+        }
+        let ray = &node.ray;
+        rec.push(
+            node.parent,
+            TreeNode {
+                wavelength: node.wavelength,
+                ..TreeNode::new(
+                    node.kind,
+                    node.depth,
+                    node.weight,
+                    ray.origin,
+                    ray.direction,
+                )
+            },
+        )
+    }
+
+    /// A ray that hit nothing (or whose hit was refused): the background along its direction,
+    /// attenuated over the unbounded segment, as a leaf. A transmitted ray that misses while
+    /// inside a medium counts in [`Counters::missed_inside`].
+    #[inline(always)]
+    fn miss<S: Scene + ?Sized, B: Breakdown, R: Recorder>(
+        &self,
+        ctx: &Ctx<'_, S>,
+        node: &Node,
+        id: usize,
+        acc: &mut Acc<B>,
+        rec: &mut R,
+    ) {
+        if node.kind == RayKind::Transmission && node.media.below.is_some() {
+            // Inside a medium nothing can be missed: the host skipped an exit hit.
+            acc.counters.missed_inside += 1;
+        }
+        let b = self.background(ctx, node.ray.direction, node, acc);
+        let l = if node.clear() {
+            b
+        } else {
+            b.filtered(node.segment_attenuation(f32::INFINITY))
+        };
+        acc.add_leaf(node.kind, node.branch, node.weight.mul_nn(l));
+        if R::ENABLED {
+            rec.update(id, |n| {
+                n.outcome = Outcome::Miss;
+                n.returned = l;
+            });
+        }
     }
 
     /// The shading frame: normals on the viewer's side (a shading normal facing away from the
