@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod c_host;
+pub mod c_twins;
 pub mod host;
 pub mod model;
 pub mod scenes;
