@@ -4,6 +4,7 @@
 //! Not a module of `common` (mod.rs), since only the `tools` package's targets have proptest:
 //! a test file includes it with `#[path = "common/strategies.rs"] mod strategies;` beside its
 //! `mod common;`.
+#![allow(dead_code)]
 
 use hall::ffi::*;
 use proptest::prelude::*;
