@@ -1,18 +1,15 @@
-//! The C entry points, called from Rust with arbitrary float bit patterns, arbitrary enum
-//! integers and NULL or valid pointers: no panic escapes (one would abort this process), outputs
-//! are untouched on error, and what comes back is what the Rust twin of each entry point gives:
-//! the same values bit for bit on success, the same `hall_detail` (a [`Problem`] code), ray kind
-//! and depth on failure.
+//! The ABI's shape and its argument checks, called from Rust: the structs' layouts, the
+//! versions, the status, detail, field and ray-kind strings, `hall_settings_init`'s struct
+//! sizes, `hall_scene_bytes`, and every call given NULL pointers, counts that do not fit or a
+//! misaligned output: a documented status, and no output written.
 //!
-//! The twins are tests/common/c_twins.rs, written from the header's contract, not from
-//! `src/ffi`; the C scene callbacks have a Rust [`Scene`] twin that answers every ray as they do.
-//!
-//! `cargo test -p hall-tools --test ffi` (built by the `tools` package, which has proptest); under
-//! Miri the property tests run a handful of cases and the rendered image is a few pixels.
+//! The twins are tests/common/c_twins.rs. `cargo test -p hall-tools --test ffi_abi` (built by
+//! the `tools` package, which has proptest); under Miri the property runs a handful of cases.
 
 mod common;
 #[path = "common/strategies.rs"]
 mod strategies;
+use common::c_host::c_ray;
 use common::c_twins::*;
 use core::ffi::CStr;
 use core::mem::offset_of;
@@ -22,6 +19,7 @@ use hall::{Light, Material, RayKind, Rgb, Settings, Vec3};
 use proptest::prelude::*;
 use strategies::*;
 
+/// A ray kind as the header numbers them.
 fn ray_kind(k: u32) -> Option<RayKind> {
     Some(match k {
         0 => RayKind::Primary,
@@ -32,21 +30,12 @@ fn ray_kind(k: u32) -> Option<RayKind> {
     })
 }
 
-fn primary(origin: Vec3, direction: Vec3) -> hall_ray {
-    hall_ray {
-        origin: origin.into(),
-        direction: direction.into(),
-        t_max: f32::INFINITY,
-        ..hall_ray::default()
-    }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Pure helpers and local shading beside their Rust twins.
-
 proptest! {
     #![proptest_config(config(3000))]
 
+    /// `hall_status_str`, `hall_detail_str`, `hall_field_str` and `hall_ray_kind_str` never
+    /// return NULL or an empty string, for any code: a detail's string is its description, a
+    /// field's its C name (`hall_struct.field`), and 0 and unknown codes say so.
     #[test]
     fn status_and_detail_str_are_never_null(code in prop_oneof![0u32..100, any::<u32>()]) {
         for p in [hall_status_str(code), hall_detail_str(code), hall_field_str(code), hall_ray_kind_str(code)] {
@@ -75,9 +64,8 @@ proptest! {
     }
 }
 
-// ---------------------------------------------------------------------------------------------
-// Layouts, arguments, versions, conversions.
-
+/// The C structs' sizes, alignments and field offsets are the header's, with no padding, and
+/// the ray kinds' numbers are `hall_ray_kind`'s.
 #[test]
 fn layouts_are_the_headers() {
     assert_eq!(size_of::<hall_hit>(), 80);
@@ -91,7 +79,7 @@ fn layouts_are_the_headers() {
     assert_eq!(size_of::<hall_settings>(), 64);
     assert_eq!(size_of::<hall_terms>(), 84);
     assert_eq!(size_of::<hall_counters>(), 104);
-    // Field by field, so that no padding hides in them (the byte comparisons above rely on it).
+    // Field by field, so that no padding hides in them (the twins' byte comparisons, `bytes`, rely on it).
     let hit = [
         offset_of!(hall_hit, t),
         offset_of!(hall_hit, point),
@@ -167,23 +155,35 @@ fn layouts_are_the_headers() {
     }
 }
 
-#[test]
-fn null_arguments_give_null_argument_and_write_nothing() {
-    let ct = new_tracer(None).2.unwrap();
-    let d = miss_desc(&[], &[]);
-    let cs = new_scene(&d).2.unwrap();
-    let ray = primary(Vec3::ZERO, Vec3::Z);
-    let sentinel = hall_trace_result {
-        reserved: [0xABAB_ABAB; 3],
+// ---------------------------------------------------------------------------------------------
+// NULL pointers, counts that do not fit, misaligned outputs.
+
+/// A result no call writes, for the calls given bad arguments: a color of 2 and garbage padding.
+fn sentinel() -> hall_trace_result {
+    hall_trace_result {
         color: hall_rgb {
             r: 2.0,
             g: 2.0,
             b: 2.0,
         },
-        ..hall_trace_result::default()
-    };
-    let mut out = sentinel;
-    let (t, s) = (ct.0 as *const hall_tracer, cs.0 as *const hall_scene);
+        ..unwritten()
+    }
+}
+
+/// The default tracer and a scene whose every ray misses, for the trace calls to be given bad
+/// arguments beside them.
+fn tracer_and_scene() -> (CTracer, CScene) {
+    let ct = new_tracer(None).2.unwrap();
+    let cs = new_scene(&miss_desc(&[], &[])).2.unwrap();
+    (ct, cs)
+}
+
+/// `hall_tracer_new` and `hall_scene_new` with a NULL output or description give
+/// `HALL_STATUS_NULL_ARGUMENT` and write no object; NULL settings are the defaults and a NULL
+/// error is allowed; freeing NULL does nothing, and a NULL scene has 0 bytes.
+#[test]
+fn null_arguments_to_the_constructors_give_null_argument_and_write_nothing() {
+    let d = miss_desc(&[], &[]);
     let null_err = error(hall_status::NullArgument, None);
     // SAFETY: every pointer is NULL or valid for the call; NULLs are reported.
     unsafe {
@@ -214,60 +214,96 @@ fn null_arguments_give_null_argument_and_write_nothing() {
         );
         hall_scene_free(ptr::null_mut());
         assert_eq!(hall_scene_bytes(ptr::null()), 0);
+    }
+}
 
-        for (tr, sc, r, o) in [
-            (
-                ptr::null(),
-                s,
-                &ray as *const hall_ray,
-                &mut out as *mut hall_trace_result,
-            ),
-            (t, ptr::null(), &ray, &mut out),
-            (t, s, ptr::null(), &mut out),
-            (t, s, &ray, ptr::null_mut()),
-        ] {
-            err = JUNK_ERROR;
-            assert_eq!(
-                hall_trace(tr, sc, r, o, &mut err),
-                hall_status::NullArgument
-            );
-            assert_eq!(err, null_err);
-        }
-        assert!(bytes(&out) == bytes(&sentinel));
-        let mut results = [sentinel; 2];
-        let mut colors = [hall_rgb::default(); 2];
-        for (tr, sc, r, o) in [
-            (
-                ptr::null(),
-                s,
-                &ray as *const hall_ray,
-                results.as_mut_ptr(),
-            ),
-            (t, ptr::null(), &ray, results.as_mut_ptr()),
-            (t, s, ptr::null(), results.as_mut_ptr()),
-            (t, s, &ray, ptr::null_mut()),
-        ] {
-            err = JUNK_ERROR;
+/// `hall_trace` with a NULL tracer, scene, ray or result gives `HALL_STATUS_NULL_ARGUMENT`,
+/// writes its error and not its result.
+#[test]
+fn null_arguments_to_hall_trace_give_null_argument_and_write_nothing() {
+    let (ct, cs) = tracer_and_scene();
+    let (t, s) = (ct.0 as *const hall_tracer, cs.0 as *const hall_scene);
+    let ray = c_ray(Vec3::ZERO, Vec3::Z);
+    let mut out = sentinel();
+    for (tr, sc, r, o) in [
+        (
+            ptr::null(),
+            s,
+            &ray as *const hall_ray,
+            &mut out as *mut hall_trace_result,
+        ),
+        (t, ptr::null(), &ray, &mut out),
+        (t, s, ptr::null(), &mut out),
+        (t, s, &ray, ptr::null_mut()),
+    ] {
+        let mut err = JUNK_ERROR;
+        // SAFETY: every pointer is NULL or valid for the call; NULLs are reported.
+        let st = unsafe { hall_trace(tr, sc, r, o, &mut err) };
+        assert_eq!(st, hall_status::NullArgument);
+        assert_eq!(err, error(hall_status::NullArgument, None));
+    }
+    assert!(bytes(&out) == bytes(&sentinel()));
+}
+
+/// `hall_trace_batch` and `hall_trace_colors` with a NULL tracer, scene, rays or output give
+/// `HALL_STATUS_NULL_ARGUMENT`, write their error and no result or color.
+#[test]
+fn null_arguments_to_the_batch_calls_give_null_argument_and_write_nothing() {
+    let (ct, cs) = tracer_and_scene();
+    let (t, s) = (ct.0 as *const hall_tracer, cs.0 as *const hall_scene);
+    let ray = c_ray(Vec3::ZERO, Vec3::Z);
+    let null_err = error(hall_status::NullArgument, None);
+    let mut results = [sentinel(); 2];
+    let mut colors = [hall_rgb::default(); 2];
+    for (tr, sc, r, o) in [
+        (
+            ptr::null(),
+            s,
+            &ray as *const hall_ray,
+            results.as_mut_ptr(),
+        ),
+        (t, ptr::null(), &ray, results.as_mut_ptr()),
+        (t, s, ptr::null(), results.as_mut_ptr()),
+        (t, s, &ray, ptr::null_mut()),
+    ] {
+        let c = if o.is_null() {
+            ptr::null_mut()
+        } else {
+            colors.as_mut_ptr()
+        };
+        let mut err = JUNK_ERROR;
+        // SAFETY: every pointer is NULL or valid for one ray; NULLs are reported.
+        unsafe {
             assert_eq!(
                 hall_trace_batch(tr, sc, r, 1, o, &mut err),
                 hall_status::NullArgument
             );
             assert_eq!(err, null_err);
             err = JUNK_ERROR;
-            let c = if o.is_null() {
-                ptr::null_mut()
-            } else {
-                colors.as_mut_ptr()
-            };
             assert_eq!(
                 hall_trace_colors(tr, sc, r, 1, c, ptr::null_mut(), &mut err),
                 hall_status::NullArgument
             );
             assert_eq!(err, null_err);
         }
-        // Counts that do not fit are rejected before anything is written.
-        let rays = [ray, ray];
-        err = JUNK_ERROR;
+    }
+    assert!(results.iter().all(|r| bytes(r) == bytes(&sentinel())));
+    assert!(colors.iter().all(|c| *c == hall_rgb::default()));
+}
+
+/// A ray count whose arrays would not fit in memory is rejected with
+/// `HALL_STATUS_INVALID_ARGUMENT` before anything is written.
+#[test]
+fn counts_that_do_not_fit_are_rejected_before_anything_is_written() {
+    let (ct, cs) = tracer_and_scene();
+    let (t, s) = (ct.0 as *const hall_tracer, cs.0 as *const hall_scene);
+    let ray = c_ray(Vec3::ZERO, Vec3::Z);
+    let rays = [ray, ray];
+    let mut results = [sentinel(); 2];
+    let mut colors = [hall_rgb::default(); 2];
+    let mut err = JUNK_ERROR;
+    // SAFETY: the counts are rejected before any array is read or written.
+    unsafe {
         assert_eq!(
             hall_trace_batch(
                 t,
@@ -292,18 +328,42 @@ fn null_arguments_give_null_argument_and_write_nothing() {
             ),
             hall_status::InvalidArgument
         );
-        assert!(results.iter().all(|r| bytes(r) == bytes(&sentinel)));
-        assert!(colors.iter().all(|c| *c == hall_rgb::default()));
-        // A misaligned output is rejected, not written.
-        let mut raw = [0u8; 2 * size_of::<hall_trace_result>() + 8];
+    }
+    assert!(results.iter().all(|r| bytes(r) == bytes(&sentinel())));
+    assert!(colors.iter().all(|c| *c == hall_rgb::default()));
+}
+
+/// A results array not aligned for `hall_trace_result` is rejected with
+/// `HALL_STATUS_INVALID_ARGUMENT`, not written.
+#[test]
+fn a_misaligned_output_is_rejected_unwritten() {
+    let (ct, cs) = tracer_and_scene();
+    let rays = [c_ray(Vec3::ZERO, Vec3::Z); 2];
+    let mut raw = [0u8; 2 * size_of::<hall_trace_result>() + 8];
+    // SAFETY: `raw` has room for one result at offset 1; hall rejects it before writing.
+    unsafe {
         let misaligned = raw.as_mut_ptr().add(1).cast::<hall_trace_result>();
         assert_eq!(
-            hall_trace_batch(t, s, rays.as_ptr(), 1, misaligned, ptr::null_mut()),
+            hall_trace_batch(ct.0, cs.0, rays.as_ptr(), 1, misaligned, ptr::null_mut()),
             hall_status::InvalidArgument
         );
-        assert!(raw.iter().all(|&b| b == 0));
-        // An empty batch with NULL arrays is fine, and so is a NULL statuses array.
-        err = JUNK_ERROR;
+    }
+    assert!(raw.iter().all(|&b| b == 0));
+}
+
+/// An empty batch with NULL arrays is fine, and so are a NULL statuses array and a NULL
+/// `error` (a successful call's error reads "no error").
+#[test]
+fn empty_batches_and_null_optional_outputs_are_accepted() {
+    let (ct, cs) = tracer_and_scene();
+    let (t, s) = (ct.0 as *const hall_tracer, cs.0 as *const hall_scene);
+    let ray = c_ray(Vec3::ZERO, Vec3::Z);
+    let rays = [ray, ray];
+    let mut colors = [hall_rgb::default(); 2];
+    let mut out = sentinel();
+    let mut err = JUNK_ERROR;
+    // SAFETY: every pointer is NULL (allowed here) or valid for the count.
+    unsafe {
         assert_eq!(
             hall_trace_batch(t, s, ptr::null(), 0, ptr::null_mut(), &mut err),
             hall_status::Ok
@@ -341,6 +401,7 @@ fn null_arguments_give_null_argument_and_write_nothing() {
     }
 }
 
+/// `hall_scene_bytes` counts at least the prepared tables, and exactly their growth.
 #[test]
 fn scene_bytes_counts_the_prepared_tables() {
     let m = hall_material::from(&Material::plastic(Rgb::new(0.3, 0.2, 0.1)));
@@ -348,26 +409,7 @@ fn scene_bytes_counts_the_prepared_tables() {
     let n = if cfg!(miri) { 20 } else { 1000 };
     // The arrays outlive the descs that point into them.
     let (one, table, lights) = ([m], vec![m; n], [l, l]);
-    let small = desc(
-        ptr::null_mut(),
-        Some(miss),
-        None,
-        None,
-        &one,
-        &lights[..1],
-        hall_rgb::default(),
-        hall_rgb::default(),
-    );
-    let large = desc(
-        ptr::null_mut(),
-        Some(miss),
-        None,
-        None,
-        &table,
-        &lights,
-        hall_rgb::default(),
-        hall_rgb::default(),
-    );
+    let (small, large) = (miss_desc(&one, &lights[..1]), miss_desc(&table, &lights));
     let (a, b) = (new_scene(&small).2.unwrap(), new_scene(&large).2.unwrap());
     // SAFETY: live scenes.
     let (a, b) = unsafe { (hall_scene_bytes(a.0), hall_scene_bytes(b.0)) };
@@ -384,6 +426,8 @@ fn manifest_version() -> &'static str {
         .expect("Cargo.toml's package version")
 }
 
+/// `hall_version` is the crate's version, the ABI version is 2, and the statuses 0–7 have
+/// names (8 is unknown).
 #[test]
 fn version_is_the_crate_version() {
     // SAFETY: a static NUL-terminated string.
