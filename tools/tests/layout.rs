@@ -124,7 +124,7 @@ const MAX_TEST_FN_LINES: usize = 150;
 
 /// Files over those limits whose split is under way (each must still be over one, so that the
 /// entry goes once the file is split).
-const PENDING_SPLITS: [&str; 1] = ["tests/ffi.rs"];
+const PENDING_SPLITS: [&str; 0] = [];
 
 /// `source` with its comments, strings and character literals blanked (newlines kept), so that
 /// the braces and `fn`s left are the code's.
