@@ -397,6 +397,73 @@ fn an_error_budget_keeps_every_pixel_within_its_target() {
     }
 }
 
+/// A ray that a hard limit puts over its target cuts the rest of its tree as the fixed ε
+/// does: no tracing wins the target back, so the budget stops paying for it. Without a scene
+/// bound (the plain trace) no branch fits a budget, so the tree below the glass sphere is
+/// traced whole down to the depth limit (the glass clear, so that the recorded weights are
+/// those tested); the first depth cut is charged an infinite loss, and
+/// from then on every branch below ε is cut (and still charged: the bound stays infinite).
+#[test]
+fn a_ray_over_its_target_cuts_the_rest_as_epsilon_does() {
+    use hall::record::{Outcome, RayTree};
+    let (mut scene, cam) = shapes::glass_scene(1.0);
+    // Clear glass: a hit node's recorded weight is then the weight it was spawned with (with
+    // absorption it is the attenuated one, which may be below ε while the spawned one was not).
+    let clear: Vec<_> = scene
+        .materials
+        .as_slice()
+        .iter()
+        .map(|m| hall::Material {
+            tt: hall::Attenuation::None,
+            ..*m
+        })
+        .collect();
+    scene.materials = hall::Materials::new(clear).unwrap();
+    let settings = Settings {
+        error_budget: 1e-3,
+        max_depth: 8,
+        ..Settings::default()
+    };
+    let eps = Settings::default().epsilon;
+    let tracer = Tracer::new(settings).unwrap();
+    let (mut checked, mut cut_after) = (0, 0);
+    for (x, y) in (0..H).flat_map(|y| (0..W).map(move |x| (x, y))) {
+        let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
+        let mut tree = RayTree::default();
+        let t = tracer.trace_with(&scene, o, d, &mut tree).unwrap();
+        let Some(first) = tree
+            .nodes
+            .iter()
+            .position(|n| n.outcome == Outcome::CutByDepth)
+        else {
+            continue;
+        };
+        assert_eq!(t.counters.over_budget, 1);
+        let (before, after) = tree.nodes.split_at(first);
+        assert!(
+            before.iter().all(|n| n.outcome != Outcome::CutByEpsilon),
+            "({x}, {y}): a branch cut before the budget was spent"
+        );
+        for n in after {
+            if n.weight.max_channel() < eps {
+                assert!(
+                    matches!(n.outcome, Outcome::CutByEpsilon | Outcome::CutByDepth),
+                    "({x}, {y}): a branch of weight {} below ε traced after the target was lost",
+                    n.weight.max_channel()
+                );
+            }
+        }
+        checked += 1;
+        if after.iter().any(|n| n.outcome == Outcome::CutByEpsilon) {
+            cut_after += 1;
+        }
+    }
+    assert!(
+        checked >= 10 && cut_after >= 5,
+        "{checked} rays reached the depth limit, {cut_after} cut by ε after it"
+    );
+}
+
 /// A wrong allocation fails: with the radiance bound halved, the budget thinks the mirror's
 /// reflected rays (each worth 1) cost 0.5 and cuts them within a target of 0.6, and the
 /// error, 1, exceeds the bound it reports; with the true bound it traces them.

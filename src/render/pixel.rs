@@ -319,21 +319,18 @@ pub fn render_pixel_bounded_into<S: Scene + ?Sized, Sh: Shader>(
 ) -> (BoundedColor, u32, Option<TraceError>) {
     let mut out = BoundedColor::default();
     let (mut failed, mut error) = (0, None);
-    let mut one = |o, d, inv: f32, out: &mut BoundedColor| {
-        let mut c = Counters::default();
-        let r = tracer.trace_color_bounded_into(scene, bound, o, d, &mut c);
-        *counters += &c;
-        match r {
-            Ok(color) => {
-                out.bound += f64::from(inv) * c.cut_bound;
-                Some(color)
-            }
-            Err(e) => {
-                failed += 1;
-                error.get_or_insert(e);
-                out.bound = f64::INFINITY;
-                None
-            }
+    let mut one = |o, d, inv: f32, out: &mut BoundedColor| match tracer
+        .trace_color_bound_of(scene, bound, o, d, counters)
+    {
+        Ok((color, b)) => {
+            out.bound += f64::from(inv) * b;
+            Some(color)
+        }
+        Err(e) => {
+            failed += 1;
+            error.get_or_insert(e);
+            out.bound = f64::INFINITY;
+            None
         }
     };
     if samples.count == 1 {

@@ -129,13 +129,17 @@ pub struct Settings {
     ///   target minus every charge so far) and traced otherwise (counted in
     ///   [`Counters::cut_by_epsilon`](crate::tracer::Counters::cut_by_epsilon));
     /// - the depth limit and the ray budget stay hard limits: what they cut is charged too,
-    ///   whether it fits or not.
+    ///   whether it fits or not;
+    /// - once the charges exceed the target (only the hard limits can put them there), no
+    ///   tracing brings the ray back within it, so the rest of its tree is cut as the fixed
+    ///   settings cut it (`epsilon` and `light_epsilon`), each cut still charged: a ray that
+    ///   cannot be certified costs what it costs without a budget, not a tree traced whole.
     ///
     /// **Why it holds.** Every cut's error is at most its charge (the bound of
     /// [`Counters::cut_bound`](crate::tracer::Counters::cut_bound)), so the ray's error is at most the sum of the charges, which is
     /// [`Counters::cut_bound`](crate::tracer::Counters::cut_bound); cuts of choice are made only while that sum stays within the
-    /// target, so the sum exceeds the target only by what the hard limits cut, and then the
-    /// trace says so ([`Counters::over_budget`](crate::tracer::Counters::over_budget)). The charges are in f64, added in the order
+    /// target, so the sum exceeds the target only by what the hard limits cut (and the cuts
+    /// made after them), and then the trace says so ([`Counters::over_budget`](crate::tracer::Counters::over_budget)). The charges are in f64, added in the order
     /// of the test, so the test and the reported bound agree.
     ///
     /// Branch charges need the scene's radiance bound: with the plain traces (which know none)

@@ -309,12 +309,17 @@ impl<Sh: Shader> Tracer<Sh> {
 
     /// With an error budget: whether a light that could add `wc` (max_c(w·c)), of intensity
     /// `i` (largest channel), fits in what is left of the target; then it is cut and charged.
-    #[cold]
-    #[inline(never)]
+    #[inline]
     fn light_fits<B: Breakdown>(&self, wc: f32, i: f32, acc: &mut Acc<B>) -> bool {
         // wc is finite or +∞ (then it never fits).
         let loss = f64::from(wc);
-        if acc.spent + loss <= self.target {
+        let fits = if acc.spent > self.target {
+            // Over the target already: cut as the light ε does (see `branch_fits`).
+            wc / i < self.settings.light_epsilon
+        } else {
+            acc.spent + loss <= self.target
+        };
+        if fits {
             acc.counters.cut_by_epsilon += 1;
             acc.counters.cut_weight += f64::from(wc / i);
             acc.charge(loss);

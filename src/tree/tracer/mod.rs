@@ -463,6 +463,29 @@ impl<Sh: Shader> Tracer<Sh> {
             .0)
     }
 
+    /// As [`Tracer::trace_color_bounded_into`] (the same tree, color and counters, bit for
+    /// bit), also returning the ray's own truncation bound, the [`Counters::cut_bound`] it
+    /// added: for a pixel that sums its samples' bounds without counters of its own per sample.
+    #[inline]
+    pub(crate) fn trace_color_bound_of<S: Scene + ?Sized>(
+        &self,
+        scene: &S,
+        bound: &RadianceBound,
+        origin: Vec3,
+        direction: Vec3,
+        counters: &mut Counters,
+    ) -> Result<(Rgb, f64), TraceError> {
+        let mut acc = Acc::<Bare>::new(counters, bound.table());
+        self.run(
+            scene,
+            origin,
+            direction,
+            &mut acc,
+            &mut crate::record::NoRecord,
+        )?;
+        Ok((acc.color, acc.spent))
+    }
+
     /// Traces the tree of the primary ray from `origin` in `direction` (normalized here) from
     /// the primary hit the host already has: `hit` is what the scene's `intersect` would return
     /// for that ray, `None` for a miss. The result is [`Tracer::trace`]'s had `intersect`

@@ -399,9 +399,13 @@ fn branch_loss(wmax: f32, depth: u32, levels: &[f32; crate::bound::DEPTHS]) -> f
 impl<Sh: Shader> Tracer<Sh> {
     /// Whether the error budget can pay for cutting a branch of weight `wmax` at `depth`:
     /// what it could lose fits in what is left of the target.
-    #[cold]
-    #[inline(never)]
+    #[inline]
     fn branch_fits<B: Breakdown>(&self, wmax: f32, depth: u32, acc: &Acc<B>) -> bool {
+        if acc.spent > self.target {
+            // Over the target already (the hard limits put it there): no tracing wins it
+            // back, so the tree cuts as the fixed settings do, still charging every cut.
+            return wmax < self.settings.epsilon;
+        }
         acc.spent + branch_loss(wmax, depth, acc.levels) <= self.target
     }
 }
