@@ -10,7 +10,9 @@ use hall::render::{self, Camera, Image, ImageOptions, PixelResult, Progress, Sam
 use hall::settings::MAX_DEPTH_CAP;
 use hall::shapes::{self, ListScene};
 use hall::spectral::MAX_BANDS;
-use hall::{Bottom, Counters, Offset, PhongShader, RayTree, Rgb, Settings, Shader, Terms, Tracer};
+use hall::{
+    Bottom, Counters, ErrorUnit, Offset, PhongShader, RayTree, Rgb, Settings, Shader, Terms, Tracer,
+};
 use std::io::{IsTerminal, Write};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
@@ -31,8 +33,11 @@ USAGE: cargo run --release --example render -- [FLAGS]
                      (default 2^-24 = 5.96e-8: below f32's resolution of the light; 0: every
                      light; E: as E cuts branches, faster and less accurate, docs/tradeoff.md)
   --error-budget T   cut a branch or light only while what the cuts could add fits in T per
-                     primary ray (absolute linear RGB, a number >= 0; 0, the default: none);
+                     primary ray (a number >= 0, in the --error-unit; 0, the default: none);
                      replaces --epsilon and --light-epsilon (Settings::error_budget)
+  --error-unit NAME  the unit of T: linear (default: absolute linear RGB) or srgb8 (codes of
+                     8-bit sRGB at each ray's own value: 0.5 keeps every ray within half a
+                     code of its uncut tree; Settings::error_unit)
   --bound PATH       also write each pixel's certified truncation bound as a PNG (gray:
                      log10 of the bound from -6, black, to 0, white; 0 is black, above 1 is
                      white; an infinite bound is red), and print its mean and maximum; with
@@ -190,6 +195,18 @@ fn parse(args: impl IntoIterator<Item = String>) -> Result<Args, Usage> {
             "--error-budget" => {
                 let t = real(f, it.next(), "a number >= 0", |x| x >= 0.0)?;
                 a.settings.error_budget = t as f32;
+            }
+            "--error-unit" => {
+                a.settings.error_unit = match it.next().as_deref() {
+                    Some("linear") => ErrorUnit::Linear,
+                    Some("srgb8") => ErrorUnit::Srgb8,
+                    other => {
+                        let v = other.unwrap_or_default();
+                        return Err(Usage(format!(
+                            "--error-unit: expected linear or srgb8, got '{v}'"
+                        )));
+                    }
+                }
             }
             "--bound" => {
                 let v = it
@@ -504,7 +521,11 @@ fn describe(a: &Args, threads: u32) -> [String; 2] {
             s.light_epsilon,
             s.bands,
             if s.error_budget > 0.0 {
-                format!(", error budget {:e}", s.error_budget)
+                format!(
+                    ", error budget {:e}{}",
+                    s.error_budget,
+                    unit_name(s.error_unit)
+                )
             } else {
                 String::new()
             }
@@ -600,7 +621,8 @@ fn run<Sh: Shader>(a: &Args, tracer: Tracer<Sh>) -> Result<(), String> {
              {max:.3e}{}",
             if budget > 0.0 {
                 format!(
-                    "; error budget {budget:e}, {} primary rays over it",
+                    "; error budget {budget:e}{}, {} primary rays over it",
+                    unit_name(a.settings.error_unit),
                     image.counters.over_budget
                 )
             } else {
@@ -670,5 +692,13 @@ fn main() {
     if let Err(e) = result {
         eprintln!("render: {e}");
         std::process::exit(1);
+    }
+}
+
+/// How the summary names an error budget's unit: nothing for linear RGB, the default.
+fn unit_name(u: ErrorUnit) -> &'static str {
+    match u {
+        ErrorUnit::Linear => "",
+        ErrorUnit::Srgb8 => " sRGB codes",
     }
 }

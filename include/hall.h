@@ -312,6 +312,26 @@ typedef uint32_t hall_shader;
 #endif // __STDC_VERSION__ >= 202311L
 #endif // __cplusplus
 
+// The unit of `hall_settings.error_budget` (`uint32_t` in C; Rust's `ErrorUnit`).
+enum hall_error_unit
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  // Absolute, in every channel of linear RGB.
+  HALL_ERROR_UNIT_LINEAR = 0,
+  // Codes of 8-bit sRGB at the ray's own value (clipped to [0, 1], before rounding): 0.5
+  // keeps every channel of each ray's color within half a code of its deep tree's.
+  HALL_ERROR_UNIT_SRGB8 = 1,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum hall_error_unit hall_error_unit;
+#else
+typedef uint32_t hall_error_unit;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
 // Bits of `hall_hit::flags`.
 enum hall_hit_flag
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -541,6 +561,8 @@ enum hall_field
   HALL_FIELD_SETTINGS_OUTSIDE_IOR = 5,
   // `hall_settings.outside_attenuation.kind`.
   HALL_FIELD_SETTINGS_OUTSIDE_ATTENUATION_KIND = 6,
+  // `hall_settings.error_unit`.
+  HALL_FIELD_SETTINGS_ERROR_UNIT = 7,
   // `hall_material.fsr.kind`.
   HALL_FIELD_MATERIAL_FSR_KIND = 20,
   // `hall_material.fst.kind`.
@@ -1040,6 +1062,11 @@ typedef struct hall_settings {
   // only lights are cut by the budget. Added in ABI 2 (a negative, NaN or infinite value:
   // `HALL_DETAIL_ERROR_BUDGET`).
   float error_budget;
+  // A `hall_error_unit` value: the unit of `error_budget`, `HALL_ERROR_UNIT_LINEAR` (the
+  // default) or `HALL_ERROR_UNIT_SRGB8` (display-referred: codes of 8-bit sRGB at each
+  // ray's own value; Rust's `ErrorUnit::Srgb8` gives the argument). Another value is
+  // `HALL_DETAIL_SETTINGS_VALUE` with the field named.
+  uint32_t error_unit;
 } hall_settings;
 
 // The local frame of a shading point: `n` the unit normal facing the viewer (n·v ≥ 0), `v`
@@ -1415,9 +1442,10 @@ hall_status hall_scene_attenuation(const struct hall_scene *scene,
 
 // Writes the default settings to `*out`, `size` included: depth 12, ε = 1/1024, robust
 // offsets, fixed distance 1e-4 if selected, black at the bottom, the Hall shader, air outside,
-// a ray budget of 65,536, 12 wavelength bands, a light ε of 2⁻²⁴, no error budget. Call it as
-// `hall_settings_init(&s, sizeof s)`, then set the fields to change: `size` is the caller's
-// `sizeof(hall_settings)`, so that hall never writes past a struct of another header.
+// a ray budget of 65,536, 12 wavelength bands, a light ε of 2⁻²⁴, no error budget (in linear
+// units). Call it as `hall_settings_init(&s, sizeof s)`, then set the fields to change: `size`
+// is the caller's `sizeof(hall_settings)`, so that hall never writes past a struct of another
+// header.
 //
 // Returns `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT` (NULL `out`) or
 // `HALL_STATUS_INVALID_ARGUMENT` (a misaligned `out`, or a `size` other than this library's

@@ -148,7 +148,7 @@ pub use optics::{half_vector, ior, reflect, refract, transmission_half_vector};
 pub use record::RayTree;
 pub use render::{Camera, Image, ImageError, ImageOptions, Samples};
 pub use scene::{Hit, Lights, Materials, Ray, Scene};
-pub use settings::{Bottom, Medium, Settings};
+pub use settings::{Bottom, ErrorUnit, Medium, Settings};
 pub use shader::{HallShader, PhongShader, Shader};
 pub use shading::{PowerMethod, ShadingGeometry, Terms};
 pub use spectral::{Band, Bands, Dispersion, IndexConvention};

@@ -192,6 +192,10 @@ fn every_other_option_names_what_it_accepts() {
             &["--bottom", "black, background or ambient"],
         ),
         (
+            &["--error-unit", "codes"],
+            &["--error-unit", "linear or srgb8", "'codes'"],
+        ),
+        (
             &["--scene", "teapot"],
             &["--scene", "default, glass, diffuse, prism, diamond"],
         ),

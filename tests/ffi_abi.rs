@@ -76,7 +76,7 @@ fn layouts_are_the_headers() {
     assert_eq!(align_of::<hall_trace_result>(), 8);
     assert_eq!(size_of::<hall_error>(), 40);
     assert_eq!(align_of::<hall_error>(), 8);
-    assert_eq!(size_of::<hall_settings>(), 64);
+    assert_eq!(size_of::<hall_settings>(), 68);
     assert_eq!(size_of::<hall_terms>(), 84);
     assert_eq!(size_of::<hall_counters>(), 104);
     // Field by field, so that no padding hides in them (the twins' byte comparisons, `bytes`, rely on it).

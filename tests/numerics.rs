@@ -726,6 +726,7 @@ fn settings() -> impl Strategy<Value = Settings> {
             bands: hall::settings::DEFAULT_BANDS,
             light_epsilon,
             error_budget: 0.0,
+            error_unit: hall::ErrorUnit::Linear,
         })
 }
 

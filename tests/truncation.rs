@@ -397,6 +397,108 @@ fn an_error_budget_keeps_every_pixel_within_its_target() {
     }
 }
 
+/// The display-referred budget ([`hall::ErrorUnit::Srgb8`]): every pixel's bound is within the
+/// sRGB room at its own color ([`hall::settings::srgb_room`]) unless its ray says it went over,
+/// the bound stays true against the reference (linear, with the allowance), and where the
+/// reference is not on an edge each channel's sRGB encoding is within the budget in codes of
+/// the reference's, f32 rounding aside (10⁻⁴ of the sRGB range: well under a code).
+#[test]
+fn a_display_referred_budget_keeps_every_pixel_within_its_codes() {
+    use hall::settings::srgb_room;
+    let encode = |x: f64| {
+        let x = x.clamp(0.0, 1.0);
+        if x <= 0.003_130_8 {
+            12.92 * x
+        } else {
+            1.055 * x.powf(1.0 / 2.4) - 0.055
+        }
+    };
+    for (name, scene, cam) in scenes() {
+        for codes in [0.5f32, 2.0] {
+            let settings = Settings {
+                error_budget: codes,
+                error_unit: hall::ErrorUnit::Srgb8,
+                ..Settings::default()
+            };
+            let tracer = Tracer::new(settings).unwrap();
+            let b = tracer.radiance_bound(&scene);
+            let reference = Reference {
+                scene: Scene64::from_list(&scene, false),
+                ..Reference::new(&scene, &cam)
+            };
+            let (mut over, mut checked, mut worst) = (0, 0, 0.0f64);
+            for y in 0..H {
+                for x in 0..W {
+                    let mut c = Counters::default();
+                    let (p, _, _) = render_pixel_bounded_into(
+                        &tracer,
+                        &scene,
+                        &b,
+                        &cam,
+                        (x, y),
+                        (W, H),
+                        Samples::ONE,
+                        &mut c,
+                    );
+                    let t = p.color.to_array().map(f64::from);
+                    let room = srgb_room(t[0].min(t[1]).min(t[2]), f64::from(codes));
+                    assert!(
+                        p.bound <= room || c.over_budget == 1,
+                        "{name} {codes} ({x}, {y}): bound {} over the room {room} unreported",
+                        p.bound
+                    );
+                    over += c.over_budget;
+                    if c.over_budget == 1 {
+                        continue;
+                    }
+                    let r = reference
+                        .render_pixel((x, y), (W, H), Samples::ONE, &mut Counters::default())
+                        .to_array();
+                    // The reference's own spread in codes over rays 10⁻³ pixel off the centre:
+                    // on an edge the f32 and f64 rays may see different surfaces, which is
+                    // geometry, not truncation. Pixels whose spread is over a quarter code are
+                    // left out, the others' spread is allowed.
+                    let mut spread = 0.0f64;
+                    for (dx, dy) in [(1e-3, 0.0), (-1e-3, 0.0), (0.0, 1e-3), (0.0, -1e-3)] {
+                        let (o, d) = reference.camera.ray(
+                            f64::from(x) + 0.5 + dx,
+                            f64::from(y) + 0.5 + dy,
+                            W,
+                            H,
+                        );
+                        let q = reference.trace(o, d, &mut Counters::default()).to_array();
+                        for k in 0..3 {
+                            spread = spread.max((encode(q[k]) - encode(r[k])).abs() * 255.0);
+                        }
+                    }
+                    if spread > 0.25 {
+                        continue;
+                    }
+                    checked += 1;
+                    for k in 0..3 {
+                        let moved = (encode(t[k]) - encode(r[k])).abs() * 255.0;
+                        worst = worst.max(moved);
+                        assert!(
+                            moved <= f64::from(codes) + 255e-4 + spread,
+                            "{name} {codes} ({x}, {y}) channel {k}: {moved} codes off"
+                        );
+                    }
+                }
+            }
+            println!(
+                "{name} srgb8 {codes}: {over} rays over, {checked} pixels checked, largest \
+                 difference {worst:.3} codes"
+            );
+            assert!(
+                checked > (W * H / 2) as usize,
+                "{name}: {checked} pixels off the edges"
+            );
+            let px = measure(&scene, &cam, settings, |b| b);
+            assert_eq!(violations(&px), 0, "{name} srgb8 {codes}");
+        }
+    }
+}
+
 /// A ray that a hard limit puts over its target cuts the rest of its tree as the fixed ε
 /// does: no tracing wins the target back, so the budget stops paying for it. Without a scene
 /// bound (the plain trace) no branch fits a budget, so the tree below the glass sphere is
@@ -602,5 +704,24 @@ mod c_abi {
             );
             assert_eq!(st, hall_status::InvalidArgument);
         }
+        // The display-referred unit is taken; an unknown unit is refused.
+        let (st, _) = run(
+            Material::mirror(),
+            hall_settings {
+                error_budget: 0.5,
+                error_unit: hall_error_unit::Srgb8 as u32,
+                ..base
+            },
+        );
+        assert_eq!(st, hall_status::Ok);
+        let (st, _) = run(
+            Material::mirror(),
+            hall_settings {
+                error_budget: 0.5,
+                error_unit: 2,
+                ..base
+            },
+        );
+        assert_eq!(st, hall_status::InvalidArgument);
     }
 }

@@ -30,7 +30,7 @@ static_assert(sizeof(hall_material) == 156, "hall_material");
 static_assert(sizeof(hall_light) == 32, "hall_light");
 static_assert(sizeof(hall_ray) == 40, "hall_ray");
 static_assert(sizeof(hall_hit) == 80, "hall_hit");
-static_assert(sizeof(hall_settings) == 64, "hall_settings");
+static_assert(sizeof(hall_settings) == 68, "hall_settings");
 static_assert(sizeof(hall_error) == 40, "hall_error");
 static_assert(alignof(hall_error) == 8, "hall_error alignment");
 static_assert(sizeof(hall_counters) == 104, "hall_counters");

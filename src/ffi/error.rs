@@ -320,6 +320,8 @@ pub enum hall_field {
     SettingsOutsideIor = 5,
     /// `hall_settings.outside_attenuation.kind`.
     SettingsOutsideAttenuationKind = 6,
+    /// `hall_settings.error_unit`.
+    SettingsErrorUnit = 7,
     /// `hall_material.fsr.kind`.
     MaterialFsrKind = 20,
     /// `hall_material.fst.kind`.
@@ -371,6 +373,7 @@ c_enum!(hall_field {
     SettingsShader,
     SettingsOutsideIor,
     SettingsOutsideAttenuationKind,
+    SettingsErrorUnit,
     MaterialFsrKind,
     MaterialFstKind,
     MaterialTrKind,
@@ -405,6 +408,7 @@ impl hall_field {
             hall_field::SettingsShader => c"hall_settings.shader",
             hall_field::SettingsOutsideIor => c"hall_settings.outside_ior",
             hall_field::SettingsOutsideAttenuationKind => c"hall_settings.outside_attenuation.kind",
+            hall_field::SettingsErrorUnit => c"hall_settings.error_unit",
             hall_field::MaterialFsrKind => c"hall_material.fsr.kind",
             hall_field::MaterialFstKind => c"hall_material.fst.kind",
             hall_field::MaterialTrKind => c"hall_material.tr.kind",

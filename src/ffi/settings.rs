@@ -4,7 +4,7 @@
 use super::{Fail, hall_attenuation, hall_status, output};
 use super::{hall_detail, hall_field};
 use crate::offset::Offset;
-use crate::settings::{Bottom, Medium, Settings};
+use crate::settings::{Bottom, ErrorUnit, Medium, Settings};
 
 /// How secondary rays start off a surface (`uint32_t` in C).
 #[repr(u32)]
@@ -48,7 +48,19 @@ c_enum!(hall_bottom {
     Background,
     Ambient
 });
+/// The unit of `hall_settings.error_budget` (`uint32_t` in C; Rust's `ErrorUnit`).
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum hall_error_unit {
+    /// Absolute, in every channel of linear RGB.
+    Linear = 0,
+    /// Codes of 8-bit sRGB at the ray's own value (clipped to [0, 1], before rounding): 0.5
+    /// keeps every channel of each ray's color within half a code of its deep tree's.
+    Srgb8 = 1,
+}
+
 c_enum!(hall_shader { Hall, Phong });
+c_enum!(hall_error_unit { Linear, Srgb8 });
 
 /// The tracer's settings. Fill them with `hall_settings_init(&s, sizeof s)` (the defaults,
 /// `size` set), then set the fields to change; with `size = sizeof(hall_settings)` every field
@@ -113,13 +125,19 @@ pub struct hall_settings {
     /// only lights are cut by the budget. Added in ABI 2 (a negative, NaN or infinite value:
     /// `HALL_DETAIL_ERROR_BUDGET`).
     pub error_budget: f32,
+    /// A `hall_error_unit` value: the unit of `error_budget`, `HALL_ERROR_UNIT_LINEAR` (the
+    /// default) or `HALL_ERROR_UNIT_SRGB8` (display-referred: codes of 8-bit sRGB at each
+    /// ray's own value; Rust's `ErrorUnit::Srgb8` gives the argument). Another value is
+    /// `HALL_DETAIL_SETTINGS_VALUE` with the field named.
+    pub error_unit: u32,
 }
 
 /// Writes the default settings to `*out`, `size` included: depth 12, ε = 1/1024, robust
 /// offsets, fixed distance 1e-4 if selected, black at the bottom, the Hall shader, air outside,
-/// a ray budget of 65,536, 12 wavelength bands, a light ε of 2⁻²⁴, no error budget. Call it as
-/// `hall_settings_init(&s, sizeof s)`, then set the fields to change: `size` is the caller's
-/// `sizeof(hall_settings)`, so that hall never writes past a struct of another header.
+/// a ray budget of 65,536, 12 wavelength bands, a light ε of 2⁻²⁴, no error budget (in linear
+/// units). Call it as `hall_settings_init(&s, sizeof s)`, then set the fields to change: `size`
+/// is the caller's `sizeof(hall_settings)`, so that hall never writes past a struct of another
+/// header.
 ///
 /// Returns `HALL_STATUS_OK`, `HALL_STATUS_NULL_ARGUMENT` (NULL `out`) or
 /// `HALL_STATUS_INVALID_ARGUMENT` (a misaligned `out`, or a `size` other than this library's
@@ -166,6 +184,7 @@ pub(super) fn defaults() -> hall_settings {
         bands: s.bands,
         light_epsilon: s.light_epsilon,
         error_budget: s.error_budget,
+        error_unit: hall_error_unit::Linear as u32,
     }
 }
 
@@ -191,6 +210,12 @@ pub(super) fn settings_from(s: &hall_settings) -> Result<(Settings, hall_shader)
         hall_bottom::Ambient => Bottom::Ambient,
     };
     let shader = hall_shader::try_from(s.shader).map_err(value(hall_field::SettingsShader))?;
+    let error_unit = match hall_error_unit::try_from(s.error_unit)
+        .map_err(value(hall_field::SettingsErrorUnit))?
+    {
+        hall_error_unit::Linear => ErrorUnit::Linear,
+        hall_error_unit::Srgb8 => ErrorUnit::Srgb8,
+    };
     let attenuation = super::attenuation_from(&s.outside_attenuation)
         .map_err(value(hall_field::SettingsOutsideAttenuationKind))?;
     let settings = Settings {
@@ -206,6 +231,7 @@ pub(super) fn settings_from(s: &hall_settings) -> Result<(Settings, hall_shader)
         bands: s.bands,
         light_epsilon: s.light_epsilon,
         error_budget: s.error_budget,
+        error_unit,
     };
     settings.validate()?;
     Ok((settings, shader))
@@ -213,5 +239,5 @@ pub(super) fn settings_from(s: &hall_settings) -> Result<(Settings, hall_shader)
 
 // The layouts C sees; tests/c/bad_input.c and examples/c/host.cpp assert the same numbers.
 const _: () = {
-    assert!(size_of::<hall_settings>() == 64);
+    assert!(size_of::<hall_settings>() == 68);
 };

@@ -47,6 +47,59 @@ pub enum Bottom {
     Ambient,
 }
 
+/// The unit of [`Settings::error_budget`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ErrorUnit {
+    /// Absolute, in every channel of linear RGB: the budget bounds how far each channel of a
+    /// ray's color may be from its deep tree's.
+    #[default]
+    Linear,
+    /// Display-referred, in codes of 8-bit sRGB at the ray's own value: a budget of 0.5 keeps
+    /// each channel of the ray's color, clipped to \[0, 1\] and sRGB-encoded as
+    /// [`Rgb::to_srgb8`](crate::Rgb::to_srgb8) encodes it (before rounding to a code), within
+    /// half a code of its deep tree's. The target follows the ray's color: a cut is paid for by
+    /// what its charge would move the darkest channel of the color found so far (a lower bound
+    /// of the final one, since every term is ≥ 0), so bright rays may cut more than dark ones,
+    /// and a ray is never dimmed or brightened by more than the budget in codes. See
+    /// [`srgb_room`] for the argument.
+    Srgb8,
+}
+
+/// The largest error e ≥ 0 in linear units (rounded down by 10⁻⁶ relative) that moves an
+/// sRGB-encoded channel of value t ≥ `a` by at most `codes` 8-bit codes, whichever way: with
+/// E the sRGB transfer function clipped to \[0, 1\] (IEC 61966-2-1, in f64) and h = `codes`/255,
+/// E(a + e) − E(a) ≤ h, which is the room at any t ≥ a because E is concave (its slope never
+/// rises: 12.92 up to 0.0031308, 12.73 just above, then falling). So when a ray's color and
+/// its deep tree's differ by at most e in a channel and both are at least `a` there, their
+/// encodings differ by at most h. `f64::INFINITY` when E(a) + h ≥ 1 (both values then encode
+/// within h of white or clip to it); 0 for `codes` = 0, NaN or negative `a` treated as 0.
+#[must_use]
+pub fn srgb_room(a: f64, codes: f64) -> f64 {
+    let a = if a > 0.0 { a.min(1.0) } else { 0.0 };
+    if !(codes > 0.0) {
+        return 0.0;
+    }
+    let encode = |x: f64| {
+        if x <= 0.003_130_8 {
+            12.92 * x
+        } else {
+            1.055 * x.powf(1.0 / 2.4) - 0.055
+        }
+    };
+    let decode = |y: f64| {
+        if y <= 0.040_45 {
+            y / 12.92
+        } else {
+            ((y + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let up = encode(a) + codes / 255.0;
+    if up >= 1.0 {
+        return f64::INFINITY;
+    }
+    ((decode(up) - a) * (1.0 - 1e-6)).max(0.0)
+}
+
 /// The tracer's settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
@@ -115,8 +168,9 @@ pub struct Settings {
     /// branches, which trades error for time (docs/tradeoff.md, rows `light-eps=`). Negative,
     /// NaN or infinite: [`Problem::LightEpsilon`].
     pub light_epsilon: f32,
-    /// The error budget: a target, per primary ray, for its truncation error (absolute, in
-    /// every channel of linear RGB), or 0 (the default) for none. With a target the tree cuts
+    /// The error budget: a target, per primary ray, for its truncation error (in the unit of
+    /// [`error_unit`](Self::error_unit): absolute in every channel of linear RGB by default, or
+    /// codes of 8-bit sRGB at the ray's own value), or 0 (the default) for none. With a target the tree cuts
     /// a branch or a light only while what the cuts could have added fits in it, and `epsilon`
     /// and `light_epsilon` are not used:
     ///
@@ -147,8 +201,15 @@ pub struct Settings {
     /// then put the ray over budget; use [`Tracer::trace_bounded`](crate::Tracer::trace_bounded)
     /// and [`Tracer::trace_color_bounded_into`](crate::Tracer::trace_color_bounded_into) (the
     /// image API's [`render_image_bounded`](crate::render::render_image_bounded) does).
+    /// With [`ErrorUnit::Srgb8`] the target a cut must fit in is not fixed: it is
+    /// [`srgb_room`] at the darkest channel of the color the tree has found so far from terms
+    /// an uncut tree has too (local colors and misses), which only grows as the tree goes on,
+    /// so a cut that fitted still fits at the end; the argument is in [`srgb_room`]'s docs.
     /// Negative, NaN or infinite: [`Problem::ErrorBudget`].
     pub error_budget: f32,
+    /// The unit of `error_budget`: absolute linear RGB (the default) or 8-bit sRGB codes at
+    /// the ray's value ([`ErrorUnit`]).
+    pub error_unit: ErrorUnit,
 }
 
 /// The default [`Settings::bands`]: 12 wavelength bands, the fewest whose mean error against 64
@@ -178,6 +239,7 @@ impl Default for Settings {
             bands: DEFAULT_BANDS,
             light_epsilon: DEFAULT_LIGHT_EPSILON,
             error_budget: 0.0,
+            error_unit: ErrorUnit::Linear,
         }
     }
 }
@@ -219,5 +281,61 @@ impl Settings {
             return bad(Problem::Bands);
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::srgb_room;
+
+    /// IEC 61966-2-1's encoding in f64, clipped to [0, 1] (the reference the room is checked
+    /// against; `srgb_room` has its own copy).
+    fn encode(x: f64) -> f64 {
+        let x = x.clamp(0.0, 1.0);
+        if x <= 0.003_130_8 {
+            12.92 * x
+        } else {
+            1.055 * x.powf(1.0 / 2.4) - 0.055
+        }
+    }
+
+    /// The room moves the encoding by at most the codes asked for, from its base and from any
+    /// brighter base (the concavity the display-referred budget rests on), and it is tight:
+    /// 1 % more moves the base by more. Swept over bases from 10⁻¹⁰ to 1 (both sides of the
+    /// transfer function's linear segment) and budgets from a hundredth of a code to 64 codes.
+    #[test]
+    fn the_srgb_room_moves_no_channel_by_more_than_the_budget() {
+        let mut finite = 0;
+        for codes in [0.01, 0.5, 1.0, 8.0, 64.0] {
+            let h = codes / 255.0;
+            for i in 0..=4000 {
+                let a = 10f64.powf(-10.0 + 10.0 * f64::from(i) / 4000.0);
+                let e = srgb_room(a, codes);
+                assert!(e >= 0.0, "{a} {codes}");
+                if e.is_infinite() {
+                    assert!(encode(a) + h >= 1.0, "{a} {codes}");
+                    continue;
+                }
+                finite += 1;
+                for t in [a, a * 1.5, a * 4.0, a + 0.01] {
+                    let moved = encode(t + e) - encode(t);
+                    assert!(
+                        moved <= h * (1.0 + 1e-12),
+                        "{a} {codes} at {t}: {moved} > {h}"
+                    );
+                }
+                assert!(
+                    encode(a + e * 1.01) - encode(a) > h,
+                    "{a} {codes}: not tight"
+                );
+            }
+        }
+        assert!(finite > 15_000);
+        // Edge cases: no budget, a black base (the linear segment's room), a NaN base.
+        assert_eq!(srgb_room(0.5, 0.0), 0.0);
+        let dark = srgb_room(0.0, 0.5);
+        assert!((dark - 0.5 / 255.0 / 12.92).abs() < 1e-9, "{dark}");
+        assert_eq!(srgb_room(f64::NAN, 0.5), dark);
+        assert_eq!(srgb_room(1.0, 0.5), f64::INFINITY);
     }
 }

@@ -39,7 +39,7 @@ STATIC_ASSERT(sizeof(hall_material) == 156, material);
 STATIC_ASSERT(sizeof(hall_light) == 32, light);
 STATIC_ASSERT(sizeof(hall_ray) == 40, ray);
 STATIC_ASSERT(sizeof(hall_hit) == 80, hit);
-STATIC_ASSERT(sizeof(hall_settings) == 64, settings);
+STATIC_ASSERT(sizeof(hall_settings) == 68, settings);
 STATIC_ASSERT(sizeof(hall_dispersion) == 40, dispersion);
 STATIC_ASSERT(offsetof(hall_settings, size) == 0, settings_size_first);
 STATIC_ASSERT(offsetof(hall_scene_desc, size) == 0, scene_desc_size_first);
@@ -914,7 +914,7 @@ static void details(void) {
     }
     /* Fields: named as C writes them; 0 is none. */
     CHECK(strcmp(hall_field_str(0), "no field") == 0);
-    CHECK(strcmp(hall_field_str(7), "unknown field") == 0);
+    CHECK(strcmp(hall_field_str(8), "unknown field") == 0);
     CHECK(strcmp(hall_field_str(UINT32_MAX), "unknown field") == 0);
     CHECK(strcmp(hall_field_str(HALL_FIELD_HIT_RESERVED), "hall_hit.reserved") == 0);
     CHECK(strcmp(hall_field_str(HALL_FIELD_MATERIAL_TT_KIND), "hall_material.tt.kind") == 0);
@@ -1547,6 +1547,12 @@ static void tracers(void) {
     EXPECT_UNTOUCHED_FIELD(t, err, hall_tracer_new(&st, &t, &err), HALL_STATUS_INVALID_ARGUMENT,
                            HALL_DETAIL_SETTINGS_VALUE,
                            HALL_FIELD_SETTINGS_OUTSIDE_ATTENUATION_KIND);
+    st = def;
+    st.error_unit = 2;
+    EXPECT_UNTOUCHED_FIELD(t, err, hall_tracer_new(&st, &t, &err), HALL_STATUS_INVALID_ARGUMENT,
+                           HALL_DETAIL_SETTINGS_VALUE, HALL_FIELD_SETTINGS_ERROR_UNIT);
+    CHECK(def.error_unit == HALL_ERROR_UNIT_LINEAR);
+    CHECK(strcmp(hall_field_str(HALL_FIELD_SETTINGS_ERROR_UNIT), "hall_settings.error_unit") == 0);
     CHECK(strcmp(hall_field_str(HALL_FIELD_SETTINGS_BOTTOM), "hall_settings.bottom") == 0);
     /* The light epsilon defaults to 2^-24, and the bands to 12. */
     CHECK(def.light_epsilon == HALL_DEFAULT_LIGHT_EPSILON && HALL_DEFAULT_LIGHT_EPSILON == 1.0f / 16777216.0f);

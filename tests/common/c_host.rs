@@ -165,6 +165,10 @@ pub fn c_settings(s: &Settings, shader: u32) -> hall_settings {
         bands: s.bands,
         light_epsilon: s.light_epsilon,
         error_budget: s.error_budget,
+        error_unit: match s.error_unit {
+            hall::ErrorUnit::Linear => hall_error_unit::Linear as u32,
+            hall::ErrorUnit::Srgb8 => hall_error_unit::Srgb8 as u32,
+        },
     }
 }
 

@@ -268,6 +268,11 @@ pub fn rust_settings(s: &hall_settings) -> Result<(Settings, u32), Detail> {
     if s.shader > 1 {
         return Err(value(hall_field::SettingsShader));
     }
+    let error_unit = match s.error_unit {
+        0 => hall::ErrorUnit::Linear,
+        1 => hall::ErrorUnit::Srgb8,
+        _ => return Err(value(hall_field::SettingsErrorUnit)),
+    };
     let settings = Settings {
         max_depth: s.max_depth,
         epsilon: s.epsilon,
@@ -282,6 +287,7 @@ pub fn rust_settings(s: &hall_settings) -> Result<(Settings, u32), Detail> {
         bands: s.bands,
         light_epsilon: s.light_epsilon,
         error_budget: s.error_budget,
+        error_unit,
     };
     settings.validate().map_err(|e| e.problem())?;
     Ok((settings, s.shader))

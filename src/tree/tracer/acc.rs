@@ -99,6 +99,10 @@ pub(super) struct Acc<'c, B> {
     /// What this trace's cuts were charged so far: added to [`Counters::cut_bound`] when the
     /// trace ends, and what the error budget tests against.
     pub(super) spent: f64,
+    /// With a display-referred error budget: the sum of the terms of the color that a deeper,
+    /// uncut tree has too (the local colors and the misses, not what cut branches return), a
+    /// lower bound of that tree's color in every channel.
+    pub(super) exact: Rgb,
     pub(super) first: Option<FirstHit>,
     pub(super) error: Option<TraceError>,
 }
@@ -109,6 +113,7 @@ impl<'c, B: Breakdown> Acc<'c, B> {
         Self {
             levels,
             spent: 0.0,
+            exact: Rgb::BLACK,
             color: Rgb::BLACK,
             breakdown: B::default(),
             base: counters.rays(),

@@ -64,11 +64,11 @@ impl<Sh: Shader> Tracer<Sh> {
     ) -> Rgb {
         // How many lights would get a shadow ray with a contribution of at least `at` (bits):
         // the loop itself, counting into scratch counters and casting nothing.
-        let (levels, spent) = (acc.levels, acc.spent);
+        let (levels, spent, exact) = (acc.levels, acc.spent, acc.exact);
         let survey = |at: u32, origins: &mut Origins| {
             let mut scratch = Counters::default();
             let mut a = Acc::<B>::new(&mut scratch, levels);
-            a.spent = spent;
+            (a.spent, a.exact) = (spent, exact);
             let mut gate = Survey { at, count: 0 };
             let mut t = Terms::default();
             self.direct_light_gated(ctx, m, f, node, w, origins, &mut t, &mut a, &mut gate);
@@ -313,11 +313,12 @@ impl<Sh: Shader> Tracer<Sh> {
     fn light_fits<B: Breakdown>(&self, wc: f32, i: f32, acc: &mut Acc<B>) -> bool {
         // wc is finite or +∞ (then it never fits).
         let loss = f64::from(wc);
-        let fits = if acc.spent > self.target {
+        let target = self.target_now(acc);
+        let fits = if acc.spent > target {
             // Over the target already: cut as the light ε does (see `branch_fits`).
             wc / i < self.settings.light_epsilon
         } else {
-            acc.spent + loss <= self.target
+            acc.spent + loss <= target
         };
         if fits {
             acc.counters.cut_by_epsilon += 1;

@@ -195,6 +195,9 @@ pub struct Tracer<Sh: Shader = HallShader> {
     unrationed: u64,
     /// The error budget ([`Settings::error_budget`]) in f64, 0 for none.
     target: f64,
+    /// With [`ErrorUnit::Srgb8`](crate::settings::ErrorUnit::Srgb8): the budget in codes (and
+    /// the tree keeps [`Acc::exact`]); 0 with the linear unit.
+    codes: f64,
     /// ε and the light ε as the cuts test them: the settings', or +∞ with an error budget
     /// (every branch and light is then a candidate, and the budget decides).
     epsilon: f32,
@@ -245,6 +248,10 @@ impl<Sh: Shader> Tracer<Sh> {
             budget,
             unrationed,
             target: f64::from(settings.error_budget),
+            codes: match settings.error_unit {
+                crate::settings::ErrorUnit::Linear => 0.0,
+                crate::settings::ErrorUnit::Srgb8 => f64::from(settings.error_budget),
+            },
             epsilon: if settings.error_budget > 0.0 {
                 f32::INFINITY
             } else {
@@ -633,12 +640,26 @@ impl<Sh: Shader> Tracer<Sh> {
         };
         self.trace_node(&ctx, &node, acc, recorder);
         acc.counters.cut_bound += acc.spent;
-        if acc.spent > self.target && self.target != 0.0 {
+        if self.target != 0.0 && acc.spent > self.target_now(acc) {
             acc.counters.over_budget += 1;
         }
         match acc.error.take() {
             Some(e) => Err(e),
             None => Ok(()),
+        }
+    }
+
+    /// What the error budget allows this trace's cuts in all, in linear units: the target
+    /// itself, or with the display-referred unit the room [`srgb_room`](crate::settings::srgb_room)
+    /// leaves above the darkest channel of the exact color found so far (which only grows, so
+    /// a cut that fits stays within every later target).
+    #[inline]
+    fn target_now<B: Breakdown>(&self, acc: &Acc<B>) -> f64 {
+        if self.codes == 0.0 {
+            self.target
+        } else {
+            let e = acc.exact;
+            crate::settings::srgb_room(f64::from(e.r.min(e.g).min(e.b)), self.codes)
         }
     }
 

@@ -127,6 +127,9 @@ impl<Sh: Shader> Tracer<Sh> {
         let lc = self.direct_light(ctx, m, &f, node, w, &mut origins, &mut local, acc);
         let lcw = lc.mul_nn(w);
         acc.color = acc.color.add_nn(lcw);
+        if self.codes != 0.0 {
+            acc.exact = acc.exact.add_nn(lcw);
+        }
         if B::ON {
             acc.breakdown.local(node.branch, &local.scaled(w), lcw);
         }
@@ -199,7 +202,11 @@ impl<Sh: Shader> Tracer<Sh> {
         } else {
             b.filtered(node.segment_attenuation(f32::INFINITY))
         };
-        acc.add_leaf(node.kind, node.branch, node.weight.mul_nn(l));
+        let lw = node.weight.mul_nn(l);
+        acc.add_leaf(node.kind, node.branch, lw);
+        if self.codes != 0.0 {
+            acc.exact = acc.exact.add_nn(lw);
+        }
         if R::ENABLED {
             rec.update(id, |n| {
                 n.outcome = Outcome::Miss;
@@ -401,12 +408,13 @@ impl<Sh: Shader> Tracer<Sh> {
     /// what it could lose fits in what is left of the target.
     #[inline]
     fn branch_fits<B: Breakdown>(&self, wmax: f32, depth: u32, acc: &Acc<B>) -> bool {
-        if acc.spent > self.target {
+        let target = self.target_now(acc);
+        if acc.spent > target {
             // Over the target already (the hard limits put it there): no tracing wins it
             // back, so the tree cuts as the fixed settings do, still charging every cut.
             return wmax < self.settings.epsilon;
         }
-        acc.spent + branch_loss(wmax, depth, acc.levels) <= self.target
+        acc.spent + branch_loss(wmax, depth, acc.levels) <= target
     }
 }
 
