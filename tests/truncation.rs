@@ -14,7 +14,7 @@ use hall::bound::RadianceBound;
 use hall::reference::render::{Reference, Scene64};
 use hall::render::{Camera, Samples, render_pixel_bounded_into};
 use hall::shapes::{self, ListScene};
-use hall::{Counters, Settings, Tracer};
+use hall::{Bottom, Counters, Settings, Tracer};
 
 const W: u32 = 32;
 const H: u32 = 24;
@@ -414,10 +414,13 @@ fn a_display_referred_budget_keeps_every_pixel_within_its_codes() {
         }
     };
     for (name, scene, cam) in scenes() {
-        for codes in [0.5f32, 2.0] {
+        // At 2 codes, cut branches return the background: the target is read from the color
+        // without them (they could be brighter than what they cut).
+        for (codes, bottom) in [(0.5f32, Bottom::Black), (2.0, Bottom::Background)] {
             let settings = Settings {
                 error_budget: codes,
                 error_unit: hall::ErrorUnit::Srgb8,
+                bottom,
                 ..Settings::default()
             };
             let tracer = Tracer::new(settings).unwrap();

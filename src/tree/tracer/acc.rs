@@ -99,10 +99,11 @@ pub(super) struct Acc<'c, B> {
     /// What this trace's cuts were charged so far: added to [`Counters::cut_bound`] when the
     /// trace ends, and what the error budget tests against.
     pub(super) spent: f64,
-    /// With a display-referred error budget: the sum of the terms of the color that a deeper,
-    /// uncut tree has too (the local colors and the misses, not what cut branches return), a
-    /// lower bound of that tree's color in every channel.
-    pub(super) exact: Rgb,
+    /// With a display-referred error budget: what cut branches returned (their bottoms),
+    /// held back from `color` until the trace ends, so that `color` holds only terms an uncut
+    /// tree has too (the local colors and the misses), a lower bound of that tree's color in
+    /// every channel, which the budget's target is read from.
+    pub(super) deferred: Rgb,
     pub(super) first: Option<FirstHit>,
     pub(super) error: Option<TraceError>,
 }
@@ -113,7 +114,7 @@ impl<'c, B: Breakdown> Acc<'c, B> {
         Self {
             levels,
             spent: 0.0,
-            exact: Rgb::BLACK,
+            deferred: Rgb::BLACK,
             color: Rgb::BLACK,
             breakdown: B::default(),
             base: counters.rays(),
@@ -140,6 +141,14 @@ impl<'c, B: Breakdown> Acc<'c, B> {
                 depth,
             });
         }
+    }
+
+    /// Adds radiance `c` that a cut branch of `kind` returned, as [`Acc::add_leaf`], with its
+    /// color held back in `deferred` (a display-referred budget reads `color` as a lower bound).
+    #[cold]
+    pub(super) fn defer_leaf(&mut self, kind: RayKind, branch: Branch, c: Rgb) {
+        self.deferred = self.deferred.add_nn(c);
+        self.breakdown.leaf(kind, branch, c);
     }
 
     /// Adds radiance `c` brought back by a ray of `kind` that did not hit (escaped or cut).

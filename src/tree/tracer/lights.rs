@@ -64,11 +64,12 @@ impl<Sh: Shader> Tracer<Sh> {
     ) -> Rgb {
         // How many lights would get a shadow ray with a contribution of at least `at` (bits):
         // the loop itself, counting into scratch counters and casting nothing.
-        let (levels, spent, exact) = (acc.levels, acc.spent, acc.exact);
+        let (levels, spent, color) = (acc.levels, acc.spent, acc.color);
         let survey = |at: u32, origins: &mut Origins| {
             let mut scratch = Counters::default();
             let mut a = Acc::<B>::new(&mut scratch, levels);
-            (a.spent, a.exact) = (spent, exact);
+            // The color too: a display-referred budget reads its target from it.
+            (a.spent, a.color) = (spent, color);
             let mut gate = Survey { at, count: 0 };
             let mut t = Terms::default();
             self.direct_light_gated(ctx, m, f, node, w, origins, &mut t, &mut a, &mut gate);

@@ -196,7 +196,7 @@ pub struct Tracer<Sh: Shader = HallShader> {
     /// The error budget ([`Settings::error_budget`]) in f64, 0 for none.
     target: f64,
     /// With [`ErrorUnit::Srgb8`](crate::settings::ErrorUnit::Srgb8): the budget in codes (and
-    /// the tree keeps [`Acc::exact`]); 0 with the linear unit.
+    /// the tree holds cut branches' bottoms in [`Acc::deferred`]); 0 with the linear unit.
     codes: f64,
     /// ε and the light ε as the cuts test them: the settings', or +∞ with an error budget
     /// (every branch and light is then a candidate, and the budget decides).
@@ -639,10 +639,13 @@ impl<Sh: Shader> Tracer<Sh> {
             wavelength: None,
         };
         self.trace_node(&ctx, &node, acc, recorder);
-        acc.counters.cut_bound += acc.spent;
-        if self.target != 0.0 && acc.spent > self.target_now(acc) {
-            acc.counters.over_budget += 1;
+        if self.target != 0.0 {
+            if acc.spent > self.target_now(acc) {
+                acc.counters.over_budget += 1;
+            }
+            acc.color = acc.color.add_nn(acc.deferred);
         }
+        acc.counters.cut_bound += acc.spent;
         match acc.error.take() {
             Some(e) => Err(e),
             None => Ok(()),
@@ -651,14 +654,15 @@ impl<Sh: Shader> Tracer<Sh> {
 
     /// What the error budget allows this trace's cuts in all, in linear units: the target
     /// itself, or with the display-referred unit the room [`srgb_room`](crate::settings::srgb_room)
-    /// leaves above the darkest channel of the exact color found so far (which only grows, so
-    /// a cut that fits stays within every later target).
+    /// leaves above the darkest channel of the color found so far, which then holds only terms
+    /// an uncut tree has too (cut branches' bottoms wait in [`Acc::deferred`]) and only grows,
+    /// so a cut that fits stays within every later target.
     #[inline]
     fn target_now<B: Breakdown>(&self, acc: &Acc<B>) -> f64 {
         if self.codes == 0.0 {
             self.target
         } else {
-            let e = acc.exact;
+            let e = acc.color;
             crate::settings::srgb_room(f64::from(e.r.min(e.g).min(e.b)), self.codes)
         }
     }

@@ -127,9 +127,6 @@ impl<Sh: Shader> Tracer<Sh> {
         let lc = self.direct_light(ctx, m, &f, node, w, &mut origins, &mut local, acc);
         let lcw = lc.mul_nn(w);
         acc.color = acc.color.add_nn(lcw);
-        if self.codes != 0.0 {
-            acc.exact = acc.exact.add_nn(lcw);
-        }
         if B::ON {
             acc.breakdown.local(node.branch, &local.scaled(w), lcw);
         }
@@ -202,11 +199,7 @@ impl<Sh: Shader> Tracer<Sh> {
         } else {
             b.filtered(node.segment_attenuation(f32::INFINITY))
         };
-        let lw = node.weight.mul_nn(l);
-        acc.add_leaf(node.kind, node.branch, lw);
-        if self.codes != 0.0 {
-            acc.exact = acc.exact.add_nn(lw);
-        }
+        acc.add_leaf(node.kind, node.branch, node.weight.mul_nn(l));
         if R::ENABLED {
             rec.update(id, |n| {
                 n.outcome = Outcome::Miss;
@@ -378,7 +371,11 @@ impl<Sh: Shader> Tracer<Sh> {
         acc.counters.cut_weight += f64::from(wmax);
         acc.charge(branch_loss(wmax, child.depth, acc.levels));
         let b = self.bottom(ctx, child, acc);
-        acc.add_leaf(child.kind, child.branch, child.weight.mul_nn(b));
+        if self.codes == 0.0 {
+            acc.add_leaf(child.kind, child.branch, child.weight.mul_nn(b));
+        } else {
+            acc.defer_leaf(child.kind, child.branch, child.weight.mul_nn(b));
+        }
         if R::ENABLED {
             let mut t = TreeNode::new(
                 child.kind,
@@ -406,7 +403,8 @@ fn branch_loss(wmax: f32, depth: u32, levels: &[f32; crate::bound::DEPTHS]) -> f
 impl<Sh: Shader> Tracer<Sh> {
     /// Whether the error budget can pay for cutting a branch of weight `wmax` at `depth`:
     /// what it could lose fits in what is left of the target.
-    #[inline]
+    #[cold]
+    #[inline(never)]
     fn branch_fits<B: Breakdown>(&self, wmax: f32, depth: u32, acc: &Acc<B>) -> bool {
         let target = self.target_now(acc);
         if acc.spent > target {
