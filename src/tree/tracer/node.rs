@@ -403,8 +403,7 @@ fn branch_loss(wmax: f32, depth: u32, levels: &[f32; crate::bound::DEPTHS]) -> f
 impl<Sh: Shader> Tracer<Sh> {
     /// Whether the error budget can pay for cutting a branch of weight `wmax` at `depth`:
     /// what it could lose fits in what is left of the target.
-    #[cold]
-    #[inline(never)]
+    #[inline]
     fn branch_fits<B: Breakdown>(&self, wmax: f32, depth: u32, acc: &Acc<B>) -> bool {
         let target = self.target_now(acc);
         if acc.spent > target {
