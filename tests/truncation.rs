@@ -569,6 +569,52 @@ fn a_ray_over_its_target_cuts_the_rest_as_epsilon_does() {
     );
 }
 
+/// The budget decides which lights get a shadow ray, not the light ε: on a matte floor under a
+/// bright light and a dim one (weight 10⁻³ at the hit, far above the default light ε of 2⁻²⁴),
+/// a budget of 10⁻² cuts the dim light (its exact share fits) and shadows the bright one, and
+/// the bound is that share; without a budget both get their shadow ray.
+#[test]
+fn a_budget_cuts_a_light_whose_share_fits() {
+    use hall::shapes::{Plane, Shape, Sky, Surface};
+    use hall::{Light, Lights, Material, Materials, Rgb, Vec3};
+    let scene = ListScene {
+        shapes: vec![Shape::Plane(Plane {
+            point: Vec3::ZERO,
+            normal: Vec3::Y,
+            surface: Surface::Uniform(0),
+            extent: f32::INFINITY,
+        })],
+        solids: vec![],
+        materials: Materials::new(vec![Material::matte(Rgb::splat(0.5))]).unwrap(),
+        lights: Lights::new(vec![
+            Light::point(Vec3::new(0.0, 2.0, 0.0), Rgb::WHITE),
+            Light::point(Vec3::new(1.0, 2.0, 0.0), Rgb::splat(1e-3)),
+        ])
+        .unwrap(),
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::BLACK),
+    };
+    let (o, d) = (Vec3::new(0.0, 1.0, 0.0), -Vec3::Y);
+    let plain = Tracer::new(Settings::default()).unwrap();
+    let b = plain.radiance_bound(&scene);
+    let full = plain.trace_bounded(&scene, &b, o, d).unwrap();
+    assert_eq!(full.counters.shadow, 2);
+    let budgeted = Tracer::new(Settings {
+        error_budget: 1e-2,
+        ..Settings::default()
+    })
+    .unwrap();
+    let t = budgeted.trace_bounded(&scene, &b, o, d).unwrap();
+    assert_eq!((t.counters.shadow, t.counters.cut_by_epsilon), (1, 1));
+    let lost = f64::from((full.color - t.color).max_channel());
+    assert!(lost > 1e-5, "the dim light adds {lost}");
+    assert!(
+        (t.counters.cut_bound - lost).abs() <= 1e-6 * lost,
+        "bound {} against the light's share {lost}",
+        t.counters.cut_bound
+    );
+}
+
 /// A wrong allocation fails: with the radiance bound halved, the budget thinks the mirror's
 /// reflected rays (each worth 1) cost 0.5 and cuts them within a target of 0.6, and the
 /// error, 1, exceeds the bound it reports; with the true bound it traces them.
