@@ -1,6 +1,7 @@
-//! Speed against accuracy: renders three scenes under configurations of the model's
-//! approximations, times them and measures their error against the f64 reference renderer
-//! (`hall::reference::render`), and writes the chart, the CSV and the markdown table.
+//! Speed against accuracy: renders four scenes (default, glass, diffuse, the dispersive prism)
+//! under configurations of the model's approximations and under error budgets, times them and
+//! measures their error against the f64 reference renderer (`hall::reference::render`), and
+//! writes the chart, the CSV and the markdown table.
 //!
 //! `cargo run --release -p hall-tools --example tradeoff -- --help` lists the flags. (The
 //! example belongs to the `tools` package, so that plotters builds only for it.)
@@ -15,6 +16,13 @@
 //! shader) change the model, not its accuracy: they go in a separate table of how much the
 //! image changes against the default f32 render, and what they cost.
 //!
+//! Error budget. Per scene, the default configuration with `Settings::error_budget` at fixed
+//! targets and at the scene's default-configuration maximum pixel error, rendered with
+//! `render_pixel_bounded_into` and the tracer's radiance bound, timed and measured as the
+//! others, with each pixel's certified bound kept. The Pareto front is the fixed
+//! configurations' alone; each budget row says whether it lies on or below it (no fixed
+//! configuration is at least as fast and at least as accurate, and strictly better in one).
+//!
 //! Spectral bands (`--only bands` runs this part alone). The two dispersive scenes (the prism
 //! and the diamond) are rendered with `Settings::bands` = K for K from 0 (RGB, dispersion off)
 //! to 48 and compared with the same scene at K = 64 (`spectral::MAX_BANDS`), with the same
@@ -23,7 +31,7 @@
 //! section alone is replaced and the rest of the file kept).
 
 use hall::reference::render::Reference;
-use hall::render::{Camera, Samples, render_pixel_color};
+use hall::render::{Camera, Samples, render_pixel_bounded_into, render_pixel_color};
 use hall::shapes::{self, ListScene};
 use hall::{
     Attenuation, Counters, Fresnel, HallShader, Material, Offset, PhongShader, PowerMethod, Rgb,
@@ -78,7 +86,9 @@ fn docs_dir() -> PathBuf {
 /// both headings of tradeoff.md (the whole chart's and the bands section's, which `--only
 /// bands` replaces alone): the date in UTC, `git rev-parse --short HEAD` of the repository
 /// ("unknown" without git; a tree with uncommitted changes is not marked), the cores the OS
-/// reports and the CPU model of /proc/cpuinfo ("unknown CPU" where there is none).
+/// reports, the CPU model of /proc/cpuinfo ("unknown CPU" where there is none) and the load
+/// average when the run starts ([`load_average`]; left out where there is none), so that a
+/// run on a busy machine says so.
 fn provenance() -> String {
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
@@ -110,7 +120,20 @@ fn provenance() -> String {
         })
         .filter(|s| !s.is_empty())
         .unwrap_or_else(|| "unknown CPU".into());
-    format!("Run {y:04}-{m:02}-{d:02} (UTC) at commit {commit}, on {cores} cores ({cpu}).")
+    let load = load_average().map_or(String::new(), |l| {
+        format!(", load average {l} at the start")
+    });
+    format!("Run {y:04}-{m:02}-{d:02} (UTC) at commit {commit}, on {cores} cores ({cpu}){load}.")
+}
+
+/// The 1-minute load average of /proc/loadavg, as written there ("4.06"), or `None` where
+/// there is none.
+fn load_average() -> Option<String> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()
+        .map(str::to_string)
 }
 
 /// The proleptic Gregorian (year, month, day) of `days` since 1970-01-01 (Howard Hinnant's
@@ -335,6 +358,42 @@ fn chart_configs(quick: bool) -> Vec<Config> {
     v
 }
 
+/// The error budget's fixed targets (`Settings::error_budget`), per primary ray in linear RGB.
+const BUDGET_TARGETS: [f32; 4] = [1e-4, 1e-3, 1e-2, 1e-1];
+
+/// The error budget rows of one scene: the default configuration rendered with its bound (no
+/// budget; group "bounded"), then the default configuration with each of [`BUDGET_TARGETS`]
+/// and with `default_max` (the scene's default-configuration maximum pixel error, named
+/// `true` beside it; left out when it is 0 or not finite, where it would mean no budget), in
+/// increasing order of target (group "budget").
+fn budget_configs(default_max: f64) -> Vec<(Config, bool)> {
+    let mut targets: Vec<(f32, bool)> = BUDGET_TARGETS.iter().map(|&t| (t, false)).collect();
+    let at_max = default_max as f32;
+    if at_max > 0.0 && at_max.is_finite() {
+        targets.push((at_max, true));
+    }
+    targets.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut v = vec![(Config::vary("bounded", "default, bounded", |_| {}), false)];
+    for (t, at_max) in targets {
+        let name = if at_max {
+            format!("budget={} (default's max)", fmt_target(t))
+        } else {
+            format!("budget={}", fmt_target(t))
+        };
+        v.push((
+            Config::vary("budget", &name, |c| c.settings.error_budget = t),
+            at_max,
+        ));
+    }
+    v
+}
+
+/// A target as the chart labels it: "1e-4", "8.8e-4".
+fn fmt_target(t: f32) -> String {
+    let s = format!("{t:.1e}");
+    s.replace(".0e", "e")
+}
+
 fn model_configs() -> Vec<Config> {
     vec![
         Config::vary("model", "fresnel=constant", |c| {
@@ -395,6 +454,9 @@ struct Image {
     counters: Counters,
     /// Per pixel, the dispersive splits of its trees (empty for the f64 reference).
     splits: Vec<u64>,
+    /// Per pixel, the certified truncation bound (`BoundedColor::bound`; empty unless the
+    /// render was bounded).
+    bounds: Vec<f64>,
 }
 
 fn render_with<Sh: Shader>(
@@ -432,6 +494,7 @@ fn render_with<Sh: Shader>(
             .collect(),
         counters,
         splits: out.iter().map(|(_, c)| c.splits).collect(),
+        bounds: Vec::new(),
     }
 }
 
@@ -468,6 +531,51 @@ fn render_reference(r: &Reference, (w, h): (u32, u32), spp: Samples) -> Image {
         px,
         counters,
         splits: Vec::new(),
+        bounds: Vec::new(),
+    }
+}
+
+/// Renders as [`render_f32`] does (single-threaded, the Hall shader with `c.power`), but each
+/// pixel with `render_pixel_bounded_into` and the tracer's radiance bound for the scene, so
+/// that `c.settings.error_budget` is spent against it and each pixel's certified bound is
+/// kept. The tracer and the radiance bound are made inside, so a timed call pays for both.
+fn render_bounded(
+    c: &Config,
+    scene: &ListScene,
+    cam: &Camera,
+    (w, h): (u32, u32),
+    spp: Samples,
+) -> Image {
+    let t =
+        Tracer::with_shader(c.settings, HallShader::with_power(c.power)).expect("valid settings");
+    let bound = t.radiance_bound(scene);
+    let n = (w * h) as usize;
+    let (mut px, mut splits, mut bounds) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
+    let mut counters = Counters::default();
+    for y in 0..h {
+        for x in 0..w {
+            let mut pc = Counters::default();
+            let (p, _, _) =
+                render_pixel_bounded_into(&t, scene, &bound, cam, (x, y), (w, h), spp, &mut pc);
+            px.push([
+                f64::from(p.color.r),
+                f64::from(p.color.g),
+                f64::from(p.color.b),
+            ]);
+            splits.push(pc.splits);
+            bounds.push(p.bound);
+            counters.add(&pc);
+        }
+    }
+    Image {
+        px,
+        counters,
+        splits,
+        bounds,
     }
 }
 
@@ -558,7 +666,7 @@ fn glass_outliers(configs: &[Config], size: (u32, u32), spp: Samples) -> GlassOu
     let measure = |scene: &ListScene, cam: &Camera| {
         let reference = render_reference(&Reference::new(scene, cam), size, spp);
         let img = render_f32(exact, &prepare(scene, exact), cam, size, spp);
-        let (mae, p999) = errors(&img, &reference);
+        let (mae, p999, _) = errors(&img, &reference);
         (mae, p999, pixels_over(&img, &reference, 1.0 / 255.0))
     };
     let (mut g, gc) = shapes::glass_scene(1.0);
@@ -587,8 +695,9 @@ fn glass_outliers(configs: &[Config], size: (u32, u32), spp: Samples) -> GlassOu
     }
 }
 
-/// Returns (MAE, p99.9 pixel error) of `a` against `b`.
-fn errors(a: &Image, b: &Image) -> (f64, f64) {
+/// Returns (MAE, p99.9 pixel error, max pixel error) of `a` against `b`; a pixel's error is
+/// its largest channel difference.
+fn errors(a: &Image, b: &Image) -> (f64, f64, f64) {
     let mut sum = 0.0;
     let mut per_pixel: Vec<f64> =
         a.px.iter()
@@ -602,7 +711,8 @@ fn errors(a: &Image, b: &Image) -> (f64, f64) {
     per_pixel.sort_by(f64::total_cmp);
     let k = ((per_pixel.len() as f64) * 0.999).ceil() as usize;
     let p999 = per_pixel[k.clamp(1, per_pixel.len()) - 1];
-    (sum / (3.0 * a.px.len() as f64), p999)
+    let max = per_pixel.last().copied().unwrap_or(0.0);
+    (sum / (3.0 * a.px.len() as f64), p999, max)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -616,21 +726,71 @@ struct Row {
     tmax: f64,
     mae: f64,
     p999: f64,
+    /// The largest pixel error (largest channel difference) over the image.
+    max_err: f64,
     rays: u64,
     nodes: u64,
+    /// On the Pareto front of the scene's fixed configurations (never for a budget row).
     pareto: bool,
+    /// What a bounded render adds (the error budget rows and the default's bounded render).
+    budget: Option<BudgetStats>,
 }
 
+/// A bounded render's figures: its target and its per-pixel certified bounds.
+struct BudgetStats {
+    /// `Settings::error_budget` (0: none, the default configuration rendered with its bound).
+    target: f32,
+    /// Whether the target is the scene's default-configuration maximum pixel error.
+    at_default_max: bool,
+    /// Mean and maximum over the pixels of `BoundedColor::bound`.
+    bound_mean: f64,
+    bound_max: f64,
+    /// Primary rays over budget (`Counters::over_budget`).
+    over_budget: u64,
+    /// On or below the fixed configurations' front: no fixed row of the scene is at least as
+    /// fast and at least as accurate (MAE), and strictly better in one.
+    below_front: bool,
+}
+
+impl BudgetStats {
+    fn new(target: f32, at_default_max: bool, img: &Image) -> Self {
+        let n = img.bounds.len().max(1) as f64;
+        Self {
+            target,
+            at_default_max,
+            bound_mean: img.bounds.iter().sum::<f64>() / n,
+            bound_max: img.bounds.iter().copied().fold(0.0, f64::max),
+            over_budget: img.counters.over_budget,
+            below_front: false,
+        }
+    }
+}
+
+/// Whether `(t, e)` is dominated by a point of `pts`: one at least as fast and at least as
+/// accurate, and strictly better in one (so a point never dominates itself).
+fn dominated((t, e): (f64, f64), pts: &[(f64, f64)]) -> bool {
+    pts.iter()
+        .any(|&(tj, ej)| tj <= t && ej <= e && (tj < t || ej < e))
+}
+
+/// Marks one scene's rows: the Pareto front of its fixed configurations (by time and MAE; the
+/// bounded rows are not part of it), and for each bounded row whether it lies on or below
+/// that front.
 fn mark_pareto(rows: &mut [Row]) {
-    // A point is on the front when no other is at least as fast and at least as accurate
-    // (by MAE), and strictly better in one.
-    let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.time, r.mae)).collect();
-    for (i, r) in rows.iter_mut().enumerate() {
-        let (t, e) = pts[i];
-        r.pareto = !pts
-            .iter()
-            .enumerate()
-            .any(|(j, &(tj, ej))| j != i && tj <= t && ej <= e && (tj < t || ej < e));
+    let fixed: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.budget.is_none())
+        .map(|r| (r.time, r.mae))
+        .collect();
+    for r in rows.iter_mut() {
+        let below = !dominated((r.time, r.mae), &fixed);
+        match &mut r.budget {
+            None => r.pareto = below,
+            Some(b) => {
+                r.pareto = false;
+                b.below_front = below;
+            }
+        }
     }
 }
 
@@ -656,6 +816,11 @@ const GROUP_COLORS: [(&str, RGBColor); 9] = [
     ("preset", RGBColor(140, 86, 75)),
     ("reference", RGBColor(227, 119, 194)),
 ];
+
+/// The error budget series' color (its measured MAE and its certified bound).
+const BUDGET_COLOR: RGBColor = RGBColor(150, 150, 0);
+/// The budget targets' labels: the series' color, darker, to read as text.
+const BUDGET_LABEL: RGBColor = RGBColor(100, 100, 0);
 
 fn group_color(g: &str) -> RGBColor {
     GROUP_COLORS
@@ -684,31 +849,146 @@ fn key_points(lo: f64, hi: f64) -> Vec<f64> {
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
+/// A marker of the chart's legend.
+#[derive(Clone, Copy)]
+enum Key {
+    /// A filled circle (a group's points).
+    Dot(RGBColor),
+    /// A line through filled circles (the budget's measured MAE).
+    Line(RGBColor),
+    /// A dashed line through hollow circles (the budget's certified bound).
+    Dashed(RGBColor),
+    /// A gray line through a black ring (the Pareto front).
+    Front,
+    /// A filled square (the f64 reference).
+    Square(RGBColor),
+}
+
+/// Draws the chart's one legend, shared by the panels, as a row of entries across `area`
+/// (wrapping to a second row when they do not fit).
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    entries: &[(String, Key)],
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let font: TextStyle = ("sans-serif", 13).into_font().into();
+    let (aw, _) = area.dim_in_pixel();
+    let (mut x, mut y) = (24i32, 14i32);
+    for (label, key) in entries {
+        let (tw, _) = area.estimate_text_size(label, &font)?;
+        let width = 34 + tw as i32 + 18;
+        if x + width > aw as i32 && x > 24 {
+            (x, y) = (24, y + 24);
+        }
+        let c = (x + 14, y);
+        match *key {
+            Key::Dot(col) => area.draw(&Circle::new(c, 5, col.filled()))?,
+            Key::Line(col) => {
+                area.draw(&PathElement::new(
+                    vec![(c.0 - 14, c.1), (c.0 + 14, c.1)],
+                    col.stroke_width(2),
+                ))?;
+                area.draw(&Circle::new(c, 5, col.filled()))?;
+            }
+            Key::Dashed(col) => {
+                for (a, b) in [(-14, -8), (8, 14)] {
+                    area.draw(&PathElement::new(
+                        vec![(c.0 + a, c.1), (c.0 + b, c.1)],
+                        col.stroke_width(1),
+                    ))?;
+                }
+                area.draw(&Circle::new(c, 5, col.filled()))?;
+                area.draw(&Circle::new(c, 3, WHITE.filled()))?;
+            }
+            Key::Front => {
+                area.draw(&PathElement::new(
+                    vec![(c.0 - 14, c.1), (c.0 + 14, c.1)],
+                    RGBColor(120, 120, 120).stroke_width(2),
+                ))?;
+                area.draw(&Circle::new(c, 8, BLACK.stroke_width(1)))?;
+            }
+            Key::Square(col) => {
+                area.draw(&Rectangle::new(
+                    [(c.0 - 5, c.1 - 5), (c.0 + 5, c.1 + 5)],
+                    col.filled(),
+                ))?;
+            }
+        }
+        area.draw(&Text::new(label.clone(), (x + 34, y - 7), font.clone()))?;
+        x += width;
+    }
+    Ok(())
+}
+
 fn draw_chart(
     path: &Path,
     rows: &[Row],
     refs: &[(&'static str, f64)],
     scenes: &[&'static str],
 ) -> DrawResult {
-    let (w, h) = (1500u32, 560u32);
+    let (w, h) = (500 * scenes.len().max(1) as u32, 720u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         root.fill(&WHITE)?;
         let (title, body) = root.split_vertically(40);
         title.draw(&Text::new(
-            "hall: render time against error vs the f64 reference (one factor at a time; \
-             line = Pareto front; pink square on the time axis = the f64 reference)",
+            "hall: render time against error vs the f64 reference (one factor at a time \
+             around the default; the error budget's points are labelled by their target, \
+             \"(max)\" = the scene's default-configuration maximum pixel error)",
             (12, 12),
             ("sans-serif", 17).into_font(),
         ))?;
+        let (legend, body) = body.split_vertically(56);
+        let mut entries: Vec<(String, Key)> = GROUP_COLORS
+            .iter()
+            .take(8)
+            .filter(|(g, _)| rows.iter().any(|r| r.cfg.group == *g))
+            .map(|(g, c)| ((*g).to_string(), Key::Dot(*c)))
+            .collect();
+        entries.push(("Pareto front of the fixed settings".into(), Key::Front));
+        if rows.iter().any(|r| r.cfg.group == "budget") {
+            entries.push(("error budget: measured MAE".into(), Key::Line(BUDGET_COLOR)));
+            entries.push((
+                "error budget: certified bound (mean per pixel)".into(),
+                Key::Dashed(BUDGET_COLOR),
+            ));
+        }
+        entries.push((
+            "f64 reference (error 0, on the time axis)".into(),
+            Key::Square(group_color("reference")),
+        ));
+        draw_legend(&legend, &entries)?;
         let panels = body.split_evenly((1, scenes.len()));
         for (panel, scene) in panels.iter().zip(scenes) {
-            let rs: Vec<&Row> = rows.iter().filter(|r| r.scene == *scene).collect();
+            // The fixed configurations and the budget series (the default's bounded render
+            // is in the tables only).
+            let rs: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.scene == *scene && r.cfg.group != "bounded")
+                .collect();
+            let mut budget: Vec<(&Row, &BudgetStats)> = rs
+                .iter()
+                .filter_map(|r| Some((*r, r.budget.as_ref()?)))
+                .collect();
+            budget.sort_by(|a, b| a.1.target.total_cmp(&b.1.target));
+            // The certified bounds that can be drawn (an infinite bound cannot).
+            let bounds: Vec<f64> = budget
+                .iter()
+                .map(|(_, b)| b.bound_mean)
+                .filter(|b| b.is_finite())
+                .collect();
             let ref_t = refs.iter().find(|(s, _)| s == scene).map_or(1.0, |r| r.1);
             let tmin = rs.iter().map(|r| r.time).fold(ref_t, f64::min) / 1.6;
             let tmax = rs.iter().map(|r| r.time).fold(ref_t, f64::max) * 1.6;
-            let pos: Vec<f64> = rs.iter().map(|r| r.mae).filter(|&e| e > 0.0).collect();
+            let pos: Vec<f64> = rs
+                .iter()
+                .map(|r| r.mae)
+                .chain(bounds.iter().copied())
+                .filter(|&e| e > 0.0)
+                .collect();
             let emin = pos.iter().copied().fold(f64::INFINITY, f64::min).max(1e-12);
             let emax = pos.iter().copied().fold(0.0, f64::max).max(emin * 10.0);
             // The bottom of the axis is the reference's own row (error 0 on a log axis).
@@ -743,7 +1023,7 @@ fn draw_chart(
                 front.clone(),
                 ShapeStyle::from(&RGBColor(120, 120, 120)).stroke_width(2),
             ))?;
-            for (g, col) in GROUP_COLORS.iter().take(7) {
+            for (g, col) in GROUP_COLORS.iter().take(8) {
                 let pts: Vec<(f64, f64)> = rs
                     .iter()
                     .filter(|r| r.cfg.group == *g)
@@ -753,10 +1033,7 @@ fn draw_chart(
                     continue;
                 }
                 let col = *col;
-                chart
-                    .draw_series(pts.iter().map(|&p| Circle::new(p, 5, col.filled())))?
-                    .label(*g)
-                    .legend(move |(x, y)| Circle::new((x, y), 5, col.filled()));
+                chart.draw_series(pts.iter().map(|&p| Circle::new(p, 5, col.filled())))?;
             }
             for &(t, e) in &front {
                 chart.draw_series(std::iter::once(Circle::new(
@@ -764,6 +1041,43 @@ fn draw_chart(
                     8,
                     ShapeStyle::from(&BLACK).stroke_width(1),
                 )))?;
+            }
+            // The error budget: measured MAE (filled, solid line) and the certified bound,
+            // the mean over pixels (hollow, dashed), each in order of target.
+            if !budget.is_empty() {
+                let bc = BUDGET_COLOR;
+                let measured: Vec<(f64, f64)> = budget
+                    .iter()
+                    .map(|(r, _)| (r.time, r.mae.max(floor)))
+                    .collect();
+                let certified: Vec<(f64, f64)> = budget
+                    .iter()
+                    .filter(|(_, b)| b.bound_mean.is_finite())
+                    .map(|(r, b)| (r.time, b.bound_mean.max(floor)))
+                    .collect();
+                chart.draw_series(LineSeries::new(measured.clone(), bc.stroke_width(2)))?;
+                chart.draw_series(measured.iter().map(|&p| Circle::new(p, 5, bc.filled())))?;
+                chart.draw_series(DashedLineSeries::new(
+                    certified.clone(),
+                    5,
+                    4,
+                    bc.stroke_width(1),
+                ))?;
+                // Hollow: a ring of the series' color around a white disc.
+                chart.draw_series(certified.iter().map(|&p| Circle::new(p, 5, bc.filled())))?;
+                chart.draw_series(certified.iter().map(|&p| Circle::new(p, 3, WHITE.filled())))?;
+                for ((_, b), &(t, e)) in budget.iter().zip(&measured) {
+                    let label = if b.at_default_max {
+                        format!("{} (max)", fmt_target(b.target))
+                    } else {
+                        fmt_target(b.target)
+                    };
+                    chart.draw_series(std::iter::once(Text::new(
+                        label,
+                        (t * 1.06, e / 1.2),
+                        ("sans-serif", 12).into_font().color(&BUDGET_LABEL),
+                    )))?;
+                }
             }
             // Labels for the presets and the default.
             for r in rs
@@ -778,27 +1092,15 @@ fn draw_chart(
                 )))?;
             }
             let rc = group_color("reference");
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(ref_t / 1.07, floor), (ref_t * 1.07, floor * 1.5)],
-                    rc.filled(),
-                )))?
-                .label("f64 reference (error 0)")
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x - 5, y - 5), (x + 5, y + 5)], rc.filled())
-                });
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(ref_t / 1.07, floor), (ref_t * 1.07, floor * 1.5)],
+                rc.filled(),
+            )))?;
             chart.draw_series(std::iter::once(Text::new(
                 "f64 ref",
                 (ref_t / 1.5, floor * 1.8),
                 ("sans-serif", 12).into_font(),
             )))?;
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 12))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()?;
         }
         root.present()?;
     }
@@ -1065,7 +1367,8 @@ fn measure_bands(a: &Args) -> Result<BandsRun, Box<dyn std::error::Error>> {
         };
         for &k in ks {
             let (img, t, tmin, tmax) = render(k)?;
-            let err = errors(&img, &reference);
+            let (mae, p999, _) = errors(&img, &reference);
+            let err = (mae, p999);
             log(k, t, &img, err);
             rows.push(row(k, &img, (t, tmin, tmax), err, rgb.as_ref()));
             if k == 0 {
@@ -1618,12 +1921,20 @@ fn run(a: &Args) -> DrawResult {
         let (d, dc) = shapes::default_scene(1.0);
         let (g, gc) = shapes::glass_scene(1.0);
         let (f, fc) = shapes::diffuse_scene(1.0);
-        vec![("default", d, dc), ("glass", g, gc), ("diffuse", f, fc)]
+        let (p, pc) = shapes::prism_scene(1.0);
+        vec![
+            ("default", d, dc),
+            ("glass", g, gc),
+            ("diffuse", f, fc),
+            ("prism", p, pc),
+        ]
     };
     let configs = chart_configs(a.quick);
     let models = model_configs();
     let ref_runs = 3.min(a.runs);
-    let total = scenes.len() * (configs.len() + 1) + models.len();
+    // Per scene: the reference, the fixed configurations, the default's bounded render and
+    // the budget targets (the fixed ones and the default's maximum pixel error).
+    let total = scenes.len() * (configs.len() + 3 + BUDGET_TARGETS.len()) + models.len();
     let mut done = 0;
     let mut rows = Vec::new();
     let mut model_rows = Vec::new();
@@ -1660,15 +1971,17 @@ fn run(a: &Args) -> DrawResult {
                 timed(a.runs, || render_f32(c, &s, cam, size, spp));
             }
             let (img, t, tmin, tmax) = timed(a.runs, || render_f32(c, &s, cam, size, spp));
-            let (mae, p999) = errors(&img, &reference);
+            let (mae, p999, max_err) = errors(&img, &reference);
             done += 1;
             eprintln!(
-                "[{done}/{total}] {:6.1}s  {name}: {:<22} {:.4}s  MAE {}  p99.9 {}  nodes {}",
+                "[{done}/{total}] {:6.1}s  {name}: {:<22} {:.4}s  MAE {}  p99.9 {}  max {}  \
+                 nodes {}",
                 start.elapsed().as_secs_f64(),
                 c.name,
                 t,
                 fmt_e(mae),
                 fmt_e(p999),
+                fmt_e(max_err),
                 img.counters.nodes
             );
             rows.push(Row {
@@ -1679,20 +1992,63 @@ fn run(a: &Args) -> DrawResult {
                 tmax,
                 mae,
                 p999,
+                max_err,
                 rays: img.counters.rays(),
                 nodes: img.counters.nodes,
                 pareto: false,
+                budget: None,
             });
             if c.group == "default" {
                 default_img = Some(img);
             }
+        }
+        // The error budget: the default configuration rendered with its bound, then each
+        // target, the last at the default's measured maximum pixel error.
+        let default_max = rows
+            .iter()
+            .find(|r| r.scene == *name && r.cfg.group == "default")
+            .map_or(0.0, |r| r.max_err);
+        for (c, at_max) in budget_configs(default_max) {
+            let s = prepare(scene, &c);
+            let (img, t, tmin, tmax) = timed(a.runs, || render_bounded(&c, &s, cam, size, spp));
+            let (mae, p999, max_err) = errors(&img, &reference);
+            let target = c.settings.error_budget;
+            let b = BudgetStats::new(target, at_max, &img);
+            done += 1;
+            eprintln!(
+                "[{done}/{total}] {:6.1}s  {name}: {:<22} {:.4}s  MAE {}  max {}  bound mean {} \
+                 max {}  over budget {}  rays {}",
+                start.elapsed().as_secs_f64(),
+                c.name,
+                t,
+                fmt_e(mae),
+                fmt_e(max_err),
+                fmt_e(b.bound_mean),
+                fmt_e(b.bound_max),
+                b.over_budget,
+                img.counters.rays()
+            );
+            rows.push(Row {
+                scene: name,
+                cfg: c,
+                time: t,
+                tmin,
+                tmax,
+                mae,
+                p999,
+                max_err,
+                rays: img.counters.rays(),
+                nodes: img.counters.nodes,
+                pareto: false,
+                budget: Some(b),
+            });
         }
         if *name == "default" {
             let base = default_img.expect("the default configuration runs");
             for c in &models {
                 let s = prepare(scene, c);
                 let (img, t, tmin, tmax) = timed(a.runs, || render_f32(c, &s, cam, size, spp));
-                let (mae, p999) = errors(&img, &base);
+                let (mae, p999, max_err) = errors(&img, &base);
                 done += 1;
                 eprintln!(
                     "[{done}/{total}] {:6.1}s  {name}: model {:<22} {:.4}s  change MAE {}  p99.9 {}",
@@ -1710,9 +2066,11 @@ fn run(a: &Args) -> DrawResult {
                     tmax,
                     mae,
                     p999,
+                    max_err,
                     rays: img.counters.rays(),
                     nodes: img.counters.nodes,
                     pareto: false,
+                    budget: None,
                 });
             }
         }
@@ -1747,32 +2105,42 @@ fn run(a: &Args) -> DrawResult {
     }
 
     // CSV.
+    // The budget columns (error_budget .. below_front) are empty on the fixed rows; a
+    // configuration name with a comma is quoted.
     let mut csv = String::from(
-        "scene,config,group,time_s,time_min_s,time_max_s,mae,p999,rays,nodes,pareto\n",
+        "scene,config,group,time_s,time_min_s,time_max_s,mae,p999,max_err,rays,nodes,pareto,\
+         error_budget,bound_mean,bound_max,over_budget,below_front\n",
     );
     for (name, rt, rmin, rmax, c) in &ref_rows {
         let _ = writeln!(
             csv,
-            "{name},f64 reference,reference,{rt:.6},{rmin:.6},{rmax:.6},0,0,{},{},",
+            "{name},f64 reference,reference,{rt:.6},{rmin:.6},{rmax:.6},0,0,0,{},{},,,,,,",
             c.rays(),
             c.nodes
         );
     }
     for r in rows.iter().chain(&model_rows) {
+        let budget = r.budget.as_ref().map_or(",,,,".to_string(), |b| {
+            format!(
+                "{:e},{:.4e},{:.4e},{},{}",
+                b.target, b.bound_mean, b.bound_max, b.over_budget, b.below_front
+            )
+        });
         let _ = writeln!(
             csv,
-            "{},{},{},{:.6},{:.6},{:.6},{:.4e},{:.4e},{},{},{}",
+            "{},{},{},{:.6},{:.6},{:.6},{:.4e},{:.4e},{:.4e},{},{},{},{budget}",
             r.scene,
-            r.cfg.name,
+            csv_field(&r.cfg.name),
             r.cfg.group,
             r.time,
             r.tmin,
             r.tmax,
             r.mae,
             r.p999,
+            r.max_err,
             r.rays,
             r.nodes,
-            if r.cfg.group == "model" {
+            if r.cfg.group == "model" || r.budget.is_some() {
                 String::new()
             } else {
                 r.pareto.to_string()
@@ -1783,9 +2151,12 @@ fn run(a: &Args) -> DrawResult {
 
     // Markdown.
     let mut md = String::new();
+    let end_load = load_average().map_or(String::new(), |l| {
+        format!(" Load average {l} after the chart's renders.")
+    });
     let _ = writeln!(
         md,
-        "# Speed against accuracy\n\n{}\n\nGenerated by `cargo run --release -p hall-tools \
+        "# Speed against accuracy\n\n{}{end_load}\n\nGenerated by `cargo run --release -p hall-tools \
          --example tradeoff{}` \
          ({}x{}, {} sample(s) per pixel, median of {} single-threaded run(s) per configuration, \
          {} thread(s) available). Error is against the f64 reference renderer \
@@ -1799,12 +2170,13 @@ fn run(a: &Args) -> DrawResult {
         a.runs,
         rayon::current_num_threads()
     );
-    let summary = summarize(&rows, &ref_rows, &thread_times);
+    let names: Vec<&'static str> = scenes.iter().map(|s| s.0).collect();
+    let summary = summarize(&rows, &ref_rows, &thread_times, &names);
     md.push_str(&summary);
     for (name, _, _) in &scenes {
         let _ = writeln!(
             md,
-            "\n## {name} scene\n\n| configuration | time (s) | spread (s) | vs default | MAE | p99.9 | rays | nodes | front |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+            "\n## {name} scene\n\n| configuration | time (s) | spread (s) | vs default | MAE | p99.9 | max | rays | nodes | front |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
         );
         let def = rows
             .iter()
@@ -1813,16 +2185,19 @@ fn run(a: &Args) -> DrawResult {
         if let Some((_, rt, rmin, rmax, c)) = ref_rows.iter().find(|r| r.0 == *name) {
             let _ = writeln!(
                 md,
-                "| f64 reference | {rt:.4} | {rmin:.4}..{rmax:.4} | {:.2}× | 0 | 0 | {} | {} | |",
+                "| f64 reference | {rt:.4} | {rmin:.4}..{rmax:.4} | {:.2}× | 0 | 0 | 0 | {} | {} | |",
                 rt / def,
                 c.rays(),
                 c.nodes
             );
         }
-        for r in rows.iter().filter(|r| r.scene == *name) {
+        for r in rows
+            .iter()
+            .filter(|r| r.scene == *name && r.budget.is_none())
+        {
             let _ = writeln!(
                 md,
-                "| {} | {:.4} | {:.4}..{:.4} | {:.2}× | {} | {} | {} | {} | {} |",
+                "| {} | {:.4} | {:.4}..{:.4} | {:.2}× | {} | {} | {} | {} | {} | {} |",
                 r.cfg.name,
                 r.time,
                 r.tmin,
@@ -1830,6 +2205,7 @@ fn run(a: &Args) -> DrawResult {
                 r.time / def,
                 fmt_e(r.mae),
                 fmt_e(r.p999),
+                fmt_e(r.max_err),
                 r.rays,
                 r.nodes,
                 if r.pareto { "★" } else { "" }
@@ -1839,6 +2215,7 @@ fn run(a: &Args) -> DrawResult {
     if let Some(g) = &glass_edges {
         md.push_str(&g.markdown());
     }
+    md.push_str(&budget_markdown(&rows, &names));
     let def = rows
         .iter()
         .find(|r| r.scene == "default" && r.cfg.group == "default")
@@ -1868,7 +2245,6 @@ fn run(a: &Args) -> DrawResult {
     md.push_str(&bands_markdown(a, &bands));
     write_bands(a, &bands)?;
     std::fs::write(a.out.join("tradeoff.md"), &md)?;
-    let names: Vec<&'static str> = scenes.iter().map(|s| s.0).collect();
     draw_chart(&a.out.join("tradeoff.png"), &rows, &refs, &names)?;
     eprintln!("{summary}");
     eprintln!(
@@ -1880,11 +2256,21 @@ fn run(a: &Args) -> DrawResult {
     Ok(())
 }
 
+/// `s` as a CSV field: quoted (with its quotes doubled) when it has a comma or a quote.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
 /// The figures of the issue, from this run.
 fn summarize(
     rows: &[Row],
     refs: &[(&'static str, f64, f64, f64, Counters)],
     threads: &[(usize, f64, f64, f64)],
+    scenes: &[&'static str],
 ) -> String {
     let mut s = String::from("## Figures\n\n");
     let find =
@@ -1946,7 +2332,7 @@ fn summarize(
             );
         }
     }
-    for scene in ["default", "glass", "diffuse"] {
+    for &scene in scenes {
         // The default light ε (2⁻²⁴) against a shadow ray for every light.
         if let (Some(d), Some(z)) = (find(scene, "default"), find(scene, "light-eps=0")) {
             let _ = writeln!(
@@ -1981,7 +2367,7 @@ fn summarize(
             two.3,
         );
     }
-    for scene in ["default", "glass", "diffuse"] {
+    for &scene in scenes {
         let presets: Vec<&Row> = rows
             .iter()
             .filter(|r| r.scene == scene && r.cfg.group == "preset")
@@ -1991,7 +2377,17 @@ fn summarize(
             .iter()
             .filter(|r| r.p999 < 1.0 / 255.0)
             .min_by(|a, b| a.time.total_cmp(&b.time));
-        if let (Some(e), Some(f)) = (exact, fastest) {
+        if let (Some(e), Some(f)) = (exact, fastest)
+            && f.cfg.name == e.cfg.name
+        {
+            let _ = writeln!(
+                s,
+                "- {scene} scene: the only preset with p99.9 < 1/255 is preset:exact (p99.9 {}, \
+                 {:.4}s).",
+                fmt_e(e.p999),
+                e.time
+            );
+        } else if let (Some(e), Some(f)) = (exact, fastest) {
             let _ = writeln!(
                 s,
                 "- {scene} scene: the fastest preset with p99.9 < 1/255 is {} (p99.9 {}, {:.4}s), \
@@ -2006,5 +2402,164 @@ fn summarize(
             let _ = writeln!(s, "- {scene} scene: no preset has p99.9 < 1/255.");
         }
     }
+    for &scene in scenes {
+        let (Some(d), Some(b)) = (
+            find(scene, "default"),
+            rows.iter()
+                .find(|r| r.scene == scene && r.budget.as_ref().is_some_and(|b| b.at_default_max)),
+        ) else {
+            continue;
+        };
+        let Some(bs) = &b.budget else { continue };
+        let series: Vec<&Row> = rows
+            .iter()
+            .filter(|r| r.scene == scene && r.cfg.group == "budget")
+            .collect();
+        let off: Vec<String> = series
+            .iter()
+            .filter_map(|r| {
+                let b = r.budget.as_ref()?;
+                (!b.below_front).then(|| fmt_target(b.target))
+            })
+            .collect();
+        let verdict = if off.is_empty() {
+            format!(
+                "the budget series lies on or below the fixed front at all {} targets",
+                series.len()
+            )
+        } else {
+            format!(
+                "the budget series is not on or below the fixed front: {} of {} targets are \
+                 dominated by a fixed configuration ({})",
+                off.len(),
+                series.len(),
+                off.join(", ")
+            )
+        };
+        // Where preset:exact (no truncation to speak of) has about the same largest error, that
+        // error is f32 against f64 on an edge, not truncation, and the target is loose.
+        let edge = find(scene, "preset:exact")
+            .filter(|e| e.max_err >= 0.5 * d.max_err)
+            .map_or(String::new(), |e| {
+                format!(
+                    "; preset:exact's is {}, so this error is f32 against f64 (rounding, or \
+                     an edge the two rays see on different sides), not truncation",
+                    fmt_e(e.max_err)
+                )
+            });
+        let _ = writeln!(
+            s,
+            "- {scene} scene, error budget at the default configuration's max pixel error \
+             ({}{edge}): {} rays against the default's {} ({:+.1} % rays), {:.4}s against {:.4}s \
+             ({:.2}× the time); MAE {} against {}, max pixel error {} against {}; certified \
+             bound mean {}, max {}, {} primary rays over budget; {}; at this target it is {}.",
+            fmt_target(bs.target),
+            b.rays,
+            d.rays,
+            (b.rays as f64 / d.rays as f64 - 1.0) * 100.0,
+            b.time,
+            d.time,
+            b.time / d.time,
+            fmt_e(b.mae),
+            fmt_e(d.mae),
+            fmt_e(b.max_err),
+            fmt_e(d.max_err),
+            fmt_e(bs.bound_mean),
+            fmt_e(bs.bound_max),
+            bs.over_budget,
+            verdict,
+            if bs.below_front {
+                "on or below the front".to_string()
+            } else {
+                format!(
+                    "dominated{}",
+                    dominator(b, rows).map_or(String::new(), |f| format!(" (by {})", f.cfg.name))
+                )
+            }
+        );
+    }
     s
+}
+
+/// The fastest fixed configuration of `r`'s scene that dominates `r` (at least as fast and at
+/// least as accurate by MAE, strictly better in one), if any.
+fn dominator<'a>(r: &Row, rows: &'a [Row]) -> Option<&'a Row> {
+    rows.iter()
+        .filter(|f| f.scene == r.scene && f.budget.is_none() && f.cfg.group != "model")
+        .filter(|f| dominated((r.time, r.mae), &[(f.time, f.mae)]))
+        .min_by(|a, b| a.time.total_cmp(&b.time))
+}
+
+/// The error budget section of tradeoff.md: per scene, the default configuration rendered
+/// with its bound and the budget targets.
+fn budget_markdown(rows: &[Row], scenes: &[&'static str]) -> String {
+    let mut md = String::from(
+        "\n## Error budget\n\n`Settings::error_budget` = the target (per primary ray, linear \
+         RGB, every channel), all else the default configuration, rendered with \
+         `hall::render::render_pixel_bounded_into` and the tracer's `radiance_bound` for the \
+         scene (single-threaded, timed as above; the time includes the radiance bound and the \
+         bound's bookkeeping, which the fixed renders do not do). The targets are 1e-4 to 1e-1 \
+         and the scene's default-configuration maximum pixel error (marked \"default's \
+         max\"); the first row is the default configuration through the same bounded path, \
+         no budget. Mean and max bound are over the pixels of `BoundedColor::bound` (the \
+         certified truncation bound: every channel is within it of the deep, uncut tree, f32 \
+         rounding aside; docs/stability.md, \"Truncation bound and error budget\"); over \
+         budget counts the primary rays the hard limits (depth, ray budget) put over their \
+         target (`Counters::over_budget`). *On or below the front*: no fixed configuration \
+         of the scene (the tables above) is at least as fast and at least as accurate by \
+         MAE and strictly better in one; otherwise the fastest that is, is named. MAE and \
+         max error are against the f64 reference, as above; the bound is against the deep \
+         f32 tree, so the measured error can exceed it by the f32 rounding allowance.\n",
+    );
+    for &scene in scenes {
+        let Some(def) = rows
+            .iter()
+            .find(|r| r.scene == scene && r.cfg.group == "default")
+        else {
+            continue;
+        };
+        let _ = writeln!(
+            md,
+            "\n### {scene} scene\n\n| target | time (s) | spread (s) | time vs default | rays | \
+             rays vs default | nodes | MAE | max error | mean bound | max bound | over budget | \
+             on or below the fixed front |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- \
+             | --- | --- | --- | --- |"
+        );
+        for r in rows.iter().filter(|r| r.scene == scene) {
+            let Some(b) = &r.budget else { continue };
+            let target = if b.target == 0.0 {
+                "none (default, bounded)".to_string()
+            } else if b.at_default_max {
+                format!("{} (default's max)", fmt_target(b.target))
+            } else {
+                fmt_target(b.target)
+            };
+            let front = if b.below_front {
+                "yes".to_string()
+            } else {
+                format!(
+                    "no{}",
+                    dominator(r, rows).map_or(String::new(), |f| format!(" ({})", f.cfg.name))
+                )
+            };
+            let _ = writeln!(
+                md,
+                "| {target} | {:.4} | {:.4}..{:.4} | {:.2}× | {} | {:+.1} % | {} | {} | {} | {} \
+                 | {} | {} | {front} |",
+                r.time,
+                r.tmin,
+                r.tmax,
+                r.time / def.time,
+                r.rays,
+                (r.rays as f64 / def.rays as f64 - 1.0) * 100.0,
+                r.nodes,
+                fmt_e(r.mae),
+                fmt_e(r.max_err),
+                fmt_e(b.bound_mean),
+                fmt_e(b.bound_max),
+                b.over_budget,
+            );
+        }
+    }
+    md
 }
