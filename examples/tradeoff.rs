@@ -244,7 +244,7 @@ enum Lobes {
 struct Config {
     name: String,
     /// Which factor it varies: default, fresnel, power, depth, epsilon, offset, shadow, preset,
-    /// model.
+    /// model; budget (an error budget) and bounded (the default, rendered with its bound).
     group: &'static str,
     settings: Settings,
     power: PowerMethod,
