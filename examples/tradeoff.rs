@@ -750,6 +750,9 @@ struct BudgetStats {
     /// On or below the fixed configurations' front: no fixed row of the scene is at least as
     /// fast and at least as accurate (MAE), and strictly better in one.
     below_front: bool,
+    /// The same with rays in place of time: exact counts, which no load on the machine moves
+    /// (but which do not see what a ray costs, nor the bound's bookkeeping).
+    below_front_rays: bool,
 }
 
 impl BudgetStats {
@@ -762,6 +765,7 @@ impl BudgetStats {
             bound_max: img.bounds.iter().copied().fold(0.0, f64::max),
             over_budget: img.counters.over_budget,
             below_front: false,
+            below_front_rays: false,
         }
     }
 }
@@ -775,20 +779,24 @@ fn dominated((t, e): (f64, f64), pts: &[(f64, f64)]) -> bool {
 
 /// Marks one scene's rows: the Pareto front of its fixed configurations (by time and MAE; the
 /// bounded rows are not part of it), and for each bounded row whether it lies on or below
-/// that front.
+/// that front, and on or below the fixed configurations' front by rays and MAE.
 fn mark_pareto(rows: &mut [Row]) {
-    let fixed: Vec<(f64, f64)> = rows
-        .iter()
-        .filter(|r| r.budget.is_none())
-        .map(|r| (r.time, r.mae))
-        .collect();
+    let fixed = |cost: fn(&Row) -> f64| -> Vec<(f64, f64)> {
+        rows.iter()
+            .filter(|r| r.budget.is_none())
+            .map(|r| (cost(r), r.mae))
+            .collect()
+    };
+    let (by_time, by_rays) = (fixed(|r| r.time), fixed(|r| r.rays as f64));
     for r in rows.iter_mut() {
-        let below = !dominated((r.time, r.mae), &fixed);
+        let below = !dominated((r.time, r.mae), &by_time);
+        let below_rays = !dominated((r.rays as f64, r.mae), &by_rays);
         match &mut r.budget {
             None => r.pareto = below,
             Some(b) => {
                 r.pareto = false;
                 b.below_front = below;
+                b.below_front_rays = below_rays;
             }
         }
     }
@@ -2109,21 +2117,26 @@ fn run(a: &Args) -> DrawResult {
     // configuration name with a comma is quoted.
     let mut csv = String::from(
         "scene,config,group,time_s,time_min_s,time_max_s,mae,p999,max_err,rays,nodes,pareto,\
-         error_budget,bound_mean,bound_max,over_budget,below_front\n",
+         error_budget,bound_mean,bound_max,over_budget,below_front,below_front_rays\n",
     );
     for (name, rt, rmin, rmax, c) in &ref_rows {
         let _ = writeln!(
             csv,
-            "{name},f64 reference,reference,{rt:.6},{rmin:.6},{rmax:.6},0,0,0,{},{},,,,,,",
+            "{name},f64 reference,reference,{rt:.6},{rmin:.6},{rmax:.6},0,0,0,{},{},,,,,,,",
             c.rays(),
             c.nodes
         );
     }
     for r in rows.iter().chain(&model_rows) {
-        let budget = r.budget.as_ref().map_or(",,,,".to_string(), |b| {
+        let budget = r.budget.as_ref().map_or(",,,,,".to_string(), |b| {
             format!(
-                "{:e},{:.4e},{:.4e},{},{}",
-                b.target, b.bound_mean, b.bound_max, b.over_budget, b.below_front
+                "{:e},{:.4e},{:.4e},{},{},{}",
+                b.target,
+                b.bound_mean,
+                b.bound_max,
+                b.over_budget,
+                b.below_front,
+                b.below_front_rays
             )
         });
         let _ = writeln!(
@@ -2422,6 +2435,10 @@ fn summarize(
                 (!b.below_front).then(|| fmt_target(b.target))
             })
             .collect();
+        let off_rays = series
+            .iter()
+            .filter(|r| r.budget.as_ref().is_some_and(|b| !b.below_front_rays))
+            .count();
         let verdict = if off.is_empty() {
             format!(
                 "the budget series lies on or below the fixed front at all {} targets",
@@ -2452,7 +2469,8 @@ fn summarize(
             "- {scene} scene, error budget at the default configuration's max pixel error \
              ({}{edge}): {} rays against the default's {} ({:+.1} % rays), {:.4}s against {:.4}s \
              ({:.2}× the time); MAE {} against {}, max pixel error {} against {}; certified \
-             bound mean {}, max {}, {} primary rays over budget; {}; at this target it is {}.",
+             bound mean {}, max {}, {} primary rays over budget; {}; by rays in place of time \
+             (exact counts), {} of {} are dominated; at this target it is {}.",
             fmt_target(bs.target),
             b.rays,
             d.rays,
@@ -2468,12 +2486,15 @@ fn summarize(
             fmt_e(bs.bound_max),
             bs.over_budget,
             verdict,
+            off_rays,
+            series.len(),
             if bs.below_front {
                 "on or below the front".to_string()
             } else {
                 format!(
                     "dominated{}",
-                    dominator(b, rows).map_or(String::new(), |f| format!(" (by {})", f.cfg.name))
+                    dominator(b, rows, |r| r.time)
+                        .map_or(String::new(), |f| format!(" (by {})", f.cfg.name))
                 )
             }
         );
@@ -2481,13 +2502,13 @@ fn summarize(
     s
 }
 
-/// The fastest fixed configuration of `r`'s scene that dominates `r` (at least as fast and at
-/// least as accurate by MAE, strictly better in one), if any.
-fn dominator<'a>(r: &Row, rows: &'a [Row]) -> Option<&'a Row> {
+/// The cheapest fixed configuration of `r`'s scene that dominates `r` by `cost` (time or
+/// rays) and MAE (at least as cheap and at least as accurate, strictly better in one), if any.
+fn dominator<'a>(r: &Row, rows: &'a [Row], cost: fn(&Row) -> f64) -> Option<&'a Row> {
     rows.iter()
         .filter(|f| f.scene == r.scene && f.budget.is_none() && f.cfg.group != "model")
-        .filter(|f| dominated((r.time, r.mae), &[(f.time, f.mae)]))
-        .min_by(|a, b| a.time.total_cmp(&b.time))
+        .filter(|f| dominated((cost(r), r.mae), &[(cost(f), f.mae)]))
+        .min_by(|a, b| cost(a).total_cmp(&cost(b)))
 }
 
 /// The error budget section of tradeoff.md: per scene, the default configuration rendered
@@ -2507,7 +2528,10 @@ fn budget_markdown(rows: &[Row], scenes: &[&'static str]) -> String {
          budget counts the primary rays the hard limits (depth, ray budget) put over their \
          target (`Counters::over_budget`). *On or below the front*: no fixed configuration \
          of the scene (the tables above) is at least as fast and at least as accurate by \
-         MAE and strictly better in one; otherwise the fastest that is, is named. MAE and \
+         MAE and strictly better in one; otherwise the fastest that is, is named. *By rays*: \
+         the same with the rays cast in place of the time, exact counts that the load on a \
+         shared machine does not move (but that leave out what a ray costs and the bound's \
+         bookkeeping). MAE and \
          max error are against the f64 reference, as above; the bound is against the deep \
          f32 tree, so the measured error can exceed it by the f32 rounding allowance.\n",
     );
@@ -2522,8 +2546,8 @@ fn budget_markdown(rows: &[Row], scenes: &[&'static str]) -> String {
             md,
             "\n### {scene} scene\n\n| target | time (s) | spread (s) | time vs default | rays | \
              rays vs default | nodes | MAE | max error | mean bound | max bound | over budget | \
-             on or below the fixed front |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- \
-             | --- | --- | --- | --- |"
+             on or below the fixed front | by rays |\n| --- | --- | --- | --- | --- | --- | --- | \
+             --- | --- | --- | --- | --- | --- | --- |"
         );
         for r in rows.iter().filter(|r| r.scene == scene) {
             let Some(b) = &r.budget else { continue };
@@ -2534,18 +2558,23 @@ fn budget_markdown(rows: &[Row], scenes: &[&'static str]) -> String {
             } else {
                 fmt_target(b.target)
             };
-            let front = if b.below_front {
-                "yes".to_string()
-            } else {
-                format!(
-                    "no{}",
-                    dominator(r, rows).map_or(String::new(), |f| format!(" ({})", f.cfg.name))
-                )
+            let verdict = |below: bool, cost: fn(&Row) -> f64| {
+                if below {
+                    "yes".to_string()
+                } else {
+                    format!(
+                        "no{}",
+                        dominator(r, rows, cost)
+                            .map_or(String::new(), |f| format!(" ({})", f.cfg.name))
+                    )
+                }
             };
+            let front = verdict(b.below_front, |r| r.time);
+            let by_rays = verdict(b.below_front_rays, |r| r.rays as f64);
             let _ = writeln!(
                 md,
                 "| {target} | {:.4} | {:.4}..{:.4} | {:.2}× | {} | {:+.1} % | {} | {} | {} | {} \
-                 | {} | {} | {front} |",
+                 | {} | {} | {front} | {by_rays} |",
                 r.time,
                 r.tmin,
                 r.tmax,
