@@ -613,6 +613,13 @@ fn a_budget_cuts_a_light_whose_share_fits() {
         "bound {} against the light's share {lost}",
         t.counters.cut_bound
     );
+    // Its weight, max_c(w·c) / max_c(I), is what it adds over its intensity.
+    let weight = lost / 1e-3;
+    assert!(
+        (t.counters.cut_weight - weight).abs() <= 1e-4 * weight,
+        "cut weight {} against {weight}",
+        t.counters.cut_weight
+    );
 }
 
 /// A wrong allocation fails: with the radiance bound halved, the budget thinks the mirror's

@@ -525,3 +525,52 @@ fn the_deepest_tree_runs_on_the_documented_stack() {
     assert_eq!(deepest, depth);
     assert!(splits > 0 && (banded || depth == 0));
 }
+
+/// A node that can afford `k` shadow rays of its ten lights shadows the `k` that could add
+/// the most: on an open matte floor, ten lights straight above at one height with distinct
+/// intensities, a ray budget of 1 + k gives, for every k from 1 to 9, the color of the same
+/// floor under the `k` brightest lights alone (bit for bit: the loop adds them in list order
+/// either way), and counts the rest as cut by the budget.
+#[test]
+fn a_rationed_node_shadows_exactly_its_brightest_lights() {
+    let intensity = |i: usize| Rgb::splat(0.05 + 0.01 * ((i * 7) % 10) as f32);
+    let all: Vec<Light> = (0..10)
+        .map(|i| Light::point(Vec3::new(0.0, 3.0, 0.0), intensity(i)))
+        .collect();
+    let floor = |lights: Vec<Light>| ListScene {
+        shapes: vec![Shape::Plane(Plane {
+            point: Vec3::ZERO,
+            normal: Vec3::Y,
+            surface: Surface::Uniform(0),
+            extent: f32::INFINITY,
+        })],
+        solids: vec![],
+        materials: Materials::new(vec![Material::matte(Rgb::splat(0.5))]).unwrap(),
+        lights: Lights::new(lights).unwrap(),
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::BLACK),
+    };
+    let (o, d) = (Vec3::new(0.0, 1.0, 0.0), -Vec3::Y);
+    let scene = floor(all.clone());
+    for k in 1..10usize {
+        let rationed = Tracer::new(Settings {
+            ray_budget: 1 + k as u32,
+            ..Settings::default()
+        })
+        .unwrap()
+        .trace(&scene, o, d)
+        .unwrap();
+        let mut by_strength: Vec<usize> = (0..10).collect();
+        by_strength.sort_by(|&a, &b| intensity(b).r.total_cmp(&intensity(a).r));
+        let mut kept: Vec<usize> = by_strength[..k].to_vec();
+        kept.sort_unstable();
+        let brightest = floor(kept.iter().map(|&i| all[i]).collect());
+        let want = Tracer::new(Settings::default())
+            .unwrap()
+            .trace(&brightest, o, d)
+            .unwrap();
+        assert_eq!(bits(rationed.color), bits(want.color), "k = {k}");
+        assert_eq!(rationed.counters.shadow, k as u64, "k = {k}");
+        assert_eq!(rationed.counters.cut_by_budget, (10 - k) as u64, "k = {k}");
+    }
+}
