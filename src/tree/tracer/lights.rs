@@ -314,14 +314,7 @@ impl<Sh: Shader> Tracer<Sh> {
     fn light_fits<B: Breakdown>(&self, wc: f32, i: f32, acc: &mut Acc<B>) -> bool {
         // wc is finite or +∞ (then it never fits).
         let loss = f64::from(wc);
-        let target = self.target_now(acc);
-        let fits = if acc.spent > target {
-            // Over the target already: cut as the light ε does (see `branch_fits`).
-            wc / i < self.settings.light_epsilon
-        } else {
-            acc.spent + loss <= target
-        };
-        if fits {
+        if self.budget_allows(acc, loss, wc / i < self.settings.light_epsilon) {
             acc.counters.cut_by_epsilon += 1;
             acc.counters.cut_weight += f64::from(wc / i);
             acc.charge(loss);

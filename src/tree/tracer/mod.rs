@@ -394,7 +394,7 @@ impl<Sh: Shader> Tracer<Sh> {
         direction: Vec3,
     ) -> Result<ColorTrace, TraceError> {
         let mut counters = Counters::default();
-        let (color, first) = self.run_color::<S, ColorOnly>(
+        let (color, first, _) = self.run_color::<S, ColorOnly>(
             scene,
             &RadianceBound::UNKNOWN,
             origin,
@@ -482,15 +482,9 @@ impl<Sh: Shader> Tracer<Sh> {
         direction: Vec3,
         counters: &mut Counters,
     ) -> Result<(Rgb, f64), TraceError> {
-        let mut acc = Acc::<Bare>::new(counters, bound.table());
-        self.run(
-            scene,
-            origin,
-            direction,
-            &mut acc,
-            &mut crate::record::NoRecord,
-        )?;
-        Ok((acc.color, acc.spent))
+        let (color, _, spent) =
+            self.run_color::<S, Bare>(scene, bound, origin, direction, counters)?;
+        Ok((color, spent))
     }
 
     /// Traces the tree of the primary ray from `origin` in `direction` (normalized here) from
@@ -587,7 +581,7 @@ impl<Sh: Shader> Tracer<Sh> {
         origin: Vec3,
         direction: Vec3,
         counters: &mut Counters,
-    ) -> Result<(Rgb, Option<FirstHit>), TraceError> {
+    ) -> Result<(Rgb, Option<FirstHit>, f64), TraceError> {
         let mut acc = Acc::<B>::new(counters, bound.table());
         self.run(
             scene,
@@ -596,7 +590,7 @@ impl<Sh: Shader> Tracer<Sh> {
             &mut acc,
             &mut crate::record::NoRecord,
         )?;
-        Ok((acc.color, acc.first))
+        Ok((acc.color, acc.first, acc.spent))
     }
 
     #[inline(always)]
@@ -664,6 +658,20 @@ impl<Sh: Shader> Tracer<Sh> {
         } else {
             let e = acc.color;
             crate::settings::srgb_room(f64::from(e.r.min(e.g).min(e.b)), self.codes)
+        }
+    }
+
+    /// Whether the error budget lets the tree make a cut that could lose `loss`: while within
+    /// the target, when the loss fits in what is left of it; once over it (only the hard limits
+    /// put a ray there, and no tracing wins it back), when the fixed settings would make the
+    /// cut (`below_fixed`: the weight below ε or the light ε), every cut still charged.
+    #[inline]
+    fn budget_allows<B: Breakdown>(&self, acc: &Acc<B>, loss: f64, below_fixed: bool) -> bool {
+        let target = self.target_now(acc);
+        if acc.spent > target {
+            below_fixed
+        } else {
+            acc.spent + loss <= target
         }
     }
 

@@ -405,13 +405,8 @@ impl<Sh: Shader> Tracer<Sh> {
     /// what it could lose fits in what is left of the target.
     #[inline]
     fn branch_fits<B: Breakdown>(&self, wmax: f32, depth: u32, acc: &Acc<B>) -> bool {
-        let target = self.target_now(acc);
-        if acc.spent > target {
-            // Over the target already (the hard limits put it there): no tracing wins it
-            // back, so the tree cuts as the fixed settings do, still charging every cut.
-            return wmax < self.settings.epsilon;
-        }
-        acc.spent + branch_loss(wmax, depth, acc.levels) <= target
+        let loss = branch_loss(wmax, depth, acc.levels);
+        self.budget_allows(acc, loss, wmax < self.settings.epsilon)
     }
 }
 
