@@ -848,3 +848,52 @@ fn c_host_hit_batches_refuse_bad_pointers_and_write_nothing() {
     assert_eq!(st, hall_status::InvalidArgument);
     assert!(colors.iter().all(|c| *c == sentinel));
 }
+
+// ---------------------------------------------------------------------------------------------
+// A hit in the ray's own plane.
+
+/// A ray in the surface's tangent plane (D·Ng = 0 exactly, as a tangent line meets a sphere)
+/// arrives from the outside, which is the only side it can come from on a closed convex
+/// surface: its color is the limit of the rays that enter (lit by a light on the outside),
+/// not of the rays that leave (which see the surface from within, where that light is behind
+/// it). The host reports the hit, on a matte floor at the origin with normal +Y, for rays
+/// toward +X from just above, in, and just below its plane.
+#[test]
+fn a_ray_in_the_tangent_plane_is_shaded_as_arriving_from_the_outside() {
+    let scene = ListScene {
+        solids: Vec::new(),
+        shapes: Vec::new(),
+        materials: Materials::new(vec![Material::matte(Rgb::splat(0.8))]).unwrap(),
+        lights: lights(vec![Light::point(Vec3::new(3.0, 4.0, 0.0), Rgb::WHITE)]),
+        ambient: Rgb::splat(0.05),
+        sky: Sky::uniform(Rgb::splat(0.4)),
+    };
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let color = |dy: f32| {
+        let d = Vec3::new(1.0, dy, 0.0).normalize();
+        let o = -2.0 * d;
+        let hit = hall::Hit {
+            t: 2.0,
+            point: Vec3::ZERO,
+            geometric_normal: Vec3::Y,
+            shading_normal: Vec3::Y,
+            error: 0.0,
+            material: 0,
+            diffuse: None,
+        };
+        tracer
+            .trace_from_hit(&scene, o, d, Some(hit))
+            .unwrap()
+            .color
+    };
+    let (entering, tangent, leaving) = (color(-1e-5), color(0.0), color(1e-5));
+    // Lit from the outside: N·L = 0.8 at the unit normal, 1e-3 less at the tangent ray's
+    // normal (bent just past the viewer's horizon).
+    assert!(entering.min_channel() > 0.5, "{entering:?}");
+    assert!(
+        (tangent - entering).map(f32::abs).max_channel() < 2e-3 * entering.max_channel(),
+        "tangent {tangent:?}, entering {entering:?}"
+    );
+    // From within, the light is behind the surface: the ambient term alone.
+    assert!(leaving.max_channel() < 0.1, "{leaving:?}");
+}

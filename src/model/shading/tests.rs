@@ -142,3 +142,74 @@ fn facing_flips_and_swaps_from_inside() {
     assert_eq!(g.n, -Vec3::Z);
     assert_eq!((g.eta_v, g.eta_t), (1.5, 1.0));
 }
+
+/// The highlight-tail shortcut of the color-only light loop applies exactly where its
+/// documented conditions hold: for an ordinary plastic it gives a finite n·(1 − x) (the fast
+/// path is taken), and it gives [`f32::INFINITY`] (the highlight is evaluated) as soon as one
+/// condition fails: kdr·min(N·L, 1) above 1, a Fdr channel above 1 or black, or a diffuse
+/// channel below 2⁻¹⁰⁰. Each refusal is a case where the computed diffuse term need not be
+/// I·kdr·min(N·L, 1)·Fdr to within its roundings, so the bound behind the shortcut would not
+/// hold.
+#[test]
+fn the_highlight_tail_shortcut_applies_exactly_where_its_bound_holds() {
+    use super::lights::{CUT_LEVEL_MIN, negligible_beyond};
+    let plastic = Material::plastic(Rgb::new(0.8, 0.3, 0.1));
+    let kf = plastic.ksr;
+    let diffuse_of =
+        |m: &Material, n_dot_l: f32| Rgb::WHITE.mul_nn(m.fdr).scale_nn(m.kdr * n_dot_l.min(1.0));
+    for n_dot_l in [1e-6, 0.1, 0.5, 1.0, 1.5] {
+        let d = diffuse_of(&plastic, n_dot_l);
+        let beyond = negligible_beyond(&plastic, kf, n_dot_l, d);
+        assert!(
+            beyond.is_finite() && beyond > 0.0,
+            "N·L {n_dot_l}: {beyond}"
+        );
+    }
+    let refused = [
+        (
+            "kdr·N·L > 1",
+            Material {
+                kdr: 1.25,
+                ..plastic
+            },
+            1.0,
+        ),
+        (
+            "kdr·N·L just above 1",
+            Material {
+                kdr: 1.0f32.next_up(),
+                ..plastic
+            },
+            1.0,
+        ),
+        (
+            "Fdr > 1",
+            Material {
+                fdr: Rgb::new(0.5, 1.0f32.next_up(), 0.5),
+                ..plastic
+            },
+            0.5,
+        ),
+        (
+            "Fdr black in a channel",
+            Material {
+                fdr: Rgb::new(0.5, 0.0, 0.5),
+                ..plastic
+            },
+            0.5,
+        ),
+    ];
+    for (what, m, n_dot_l) in refused {
+        let d = diffuse_of(&m, n_dot_l);
+        assert_eq!(
+            negligible_beyond(&m, kf, n_dot_l, d),
+            f32::INFINITY,
+            "{what}"
+        );
+    }
+    // A diffuse channel below 2⁻¹⁰⁰ (a dim light) refuses; at 2⁻¹⁰⁰ it applies.
+    let at = Rgb::splat(CUT_LEVEL_MIN);
+    assert!(negligible_beyond(&plastic, kf, 0.5, at).is_finite());
+    let below = Rgb::new(CUT_LEVEL_MIN, CUT_LEVEL_MIN.next_down(), CUT_LEVEL_MIN);
+    assert_eq!(negligible_beyond(&plastic, kf, 0.5, below), f32::INFINITY);
+}

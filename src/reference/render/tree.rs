@@ -416,7 +416,8 @@ impl<'a> Node<'a> {
     ) -> Self {
         let m = hit.material;
         let v = -ray.direction;
-        let entering = hit.normal.dot(ray.direction) < 0.0;
+        // A ray in the tangent plane arrives from the outside (as in the tracer).
+        let entering = hit.normal.dot(ray.direction) <= 0.0;
         // The medium on the surface's outside: the ray's own when entering, the one it goes
         // back into when leaving.
         let outer = if entering {

@@ -209,11 +209,13 @@ impl<Sh: Shader> Tracer<Sh> {
     }
 
     /// The shading frame: normals on the viewer's side (a shading normal facing away from the
-    /// viewer is bent toward it), and the indices on the viewer's and the far side.
+    /// viewer is bent toward it), and the indices on the viewer's and the far side. A ray in
+    /// the surface's tangent plane (D·Ng = 0) arrives from the outside, as it must on a closed
+    /// convex surface: its color is the limit of the rays that enter.
     #[inline]
     pub(super) fn frame(&self, hit: &Hit, m: &Material, node: &Node) -> Frame {
         let v = -node.ray.direction;
-        let entering = hit.geometric_normal.dot(node.ray.direction) < 0.0;
+        let entering = hit.geometric_normal.dot(node.ray.direction) <= 0.0;
         let ng = if entering {
             hit.geometric_normal
         } else {
