@@ -119,7 +119,8 @@ pub struct Hit {
     pub point: Vec3,
     /// Geometric normal, pointing to the surface's outside (never flipped toward the ray). Any
     /// non-zero length: the tracer normalizes it (a normal within 4 ulps of unit length is used
-    /// as given).
+    /// as given). Its sign says which side the ray arrives from: the outside where D·Ng ≤ 0,
+    /// a ray in the tangent plane (D·Ng = 0, a line tangent to a sphere) included.
     pub geometric_normal: Vec3,
     /// Shading normal (interpolated on meshes), also outward, any non-zero length. Equal to the
     /// geometric normal on analytic shapes.
