@@ -263,3 +263,63 @@ fn a_ray_that_escapes_through_an_attenuating_medium_brings_back_no_sky() {
     assert_eq!(coated.counters.reflection, 1);
     assert_eq!(coated.color, Rgb::BLACK);
 }
+
+/// Tr filters the rays reflected off a material's outside, and only those: a reflection inside
+/// the material travels in its interior (attenuated by Tt and the media, here clear), so a tree
+/// that starts inside a glass ball and never enters it is the same, bit for bit, whatever the
+/// ball's Tr, while seen from outside the same Tr darkens the sky the ball mirrors.
+#[test]
+fn tr_filters_reflections_off_the_outside_and_not_inside() {
+    let ball = |tr: Attenuation| ListScene {
+        solids: Vec::new(),
+        shapes: vec![Shape::Sphere(Sphere {
+            center: Vec3::ZERO,
+            radius: 1.0,
+            surface: Surface::Uniform(0),
+        })],
+        materials: Materials::new(vec![Material {
+            tt: Attenuation::None,
+            tr,
+            ..Material::glass()
+        }])
+        .unwrap(),
+        lights: Lights::new(vec![Light::point(Vec3::new(0.0, 5.0, 0.0), Rgb::WHITE)]).unwrap(),
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::new(0.2, 0.5, 1.0)),
+    };
+    let tracer = Tracer::new(Settings {
+        epsilon: 0.0,
+        max_depth: 6,
+        ..Settings::default()
+    })
+    .unwrap();
+    let coat = Attenuation::Exponential(Rgb::splat(0.5));
+    let (clear, coated) = (ball(Attenuation::None), ball(coat));
+    // From inside: every hit is a way out, every reflection an internal one.
+    for d in [
+        Vec3::X,
+        Vec3::new(1.0, 0.3, -0.2),
+        Vec3::new(-0.4, 0.9, 0.1),
+    ] {
+        let o = Vec3::new(0.0, 0.4, 0.0);
+        let (a, b) = (
+            tracer.trace(&clear, o, d).unwrap(),
+            tracer.trace(&coated, o, d).unwrap(),
+        );
+        assert!(a.counters.nodes > 3, "{:?}", a.counters);
+        assert_eq!(a, b, "from inside along {d}");
+    }
+    // From outside: the reflected sky is gone under the coat (T^D at D = ∞ is 0).
+    let o = Vec3::new(-3.0, 0.4, 0.0);
+    let (a, b) = (
+        tracer.trace(&clear, o, Vec3::X).unwrap(),
+        tracer.trace(&coated, o, Vec3::X).unwrap(),
+    );
+    assert!(
+        b.terms.specular_reflection_surfaces.max_channel()
+            < a.terms.specular_reflection_surfaces.max_channel(),
+        "{:?} vs {:?}",
+        a.terms,
+        b.terms
+    );
+}

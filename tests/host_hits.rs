@@ -897,3 +897,160 @@ fn a_ray_in_the_tangent_plane_is_shaded_as_arriving_from_the_outside() {
     // From within, the light is behind the surface: the ambient term alone.
     assert!(leaving.max_channel() < 0.1, "{leaving:?}");
 }
+
+/// A host whose only hit is `hit`, for the primary ray; every other ray misses.
+struct OnePrimaryHit {
+    hit: hall::Hit,
+    scene: ListScene,
+}
+
+impl hall::Scene for OnePrimaryHit {
+    fn intersect(&self, ray: &hall::Ray) -> Option<hall::Hit> {
+        (ray.kind == RayKind::Primary).then_some(self.hit)
+    }
+    fn materials(&self) -> &Materials {
+        self.scene.materials()
+    }
+    fn lights(&self) -> &Lights {
+        self.scene.lights()
+    }
+    fn ambient(&self) -> Rgb {
+        self.scene.ambient()
+    }
+    fn background(&self, d: Vec3) -> Rgb {
+        self.scene.background(d)
+    }
+}
+
+/// A reflected ray must leave the surface: where the shading normal mirrors the ray exactly
+/// into the geometric tangent plane (R·Ng = 0, not only below it), the tracer mirrors it about
+/// the geometric normal instead. The shading normal is tilted 60° from Ng = +Y and the viewer
+/// 30°, so that R lies in the plane; the direction is searched ulp by ulp for an R·Ng of
+/// exactly 0 in f32, as the tracer computes it.
+#[test]
+fn a_reflection_into_the_tangent_plane_is_mirrored_about_the_geometric_normal() {
+    use hall::optics::reflect;
+    let (ng, ns) = (
+        Vec3::Y,
+        Vec3::new(0.0, 60f32.to_radians().cos(), 60f32.to_radians().sin()),
+    );
+    let ns = hall::scene::unit_normal(ns).unwrap();
+    let near = Vec3::new(0.0, -30f32.to_radians().cos(), -30f32.to_radians().sin());
+    let step = |x: f32, k: i32| f32::from_bits((x.to_bits() as i32 + k) as u32);
+    let d = (-40..=40)
+        .flat_map(|i| (-40..=40).map(move |j| Vec3::new(0.0, step(near.y, i), step(near.z, j))))
+        .find(|&d| {
+            let Some(u) = hall::scene::unit_normal(d) else {
+                return false;
+            };
+            u == d && ns.dot(-u) > 0.0 && reflect(-u, ns).dot(ng) == 0.0
+        })
+        .expect("a direction whose reflection is exactly tangent");
+    let host = OnePrimaryHit {
+        hit: hall::Hit {
+            t: 1.0,
+            point: Vec3::ZERO,
+            geometric_normal: ng,
+            shading_normal: ns,
+            error: 0.0,
+            material: 0,
+            diffuse: None,
+        },
+        scene: ListScene {
+            solids: Vec::new(),
+            shapes: Vec::new(),
+            materials: Materials::new(vec![Material::mirror()]).unwrap(),
+            lights: Lights::default(),
+            ambient: Rgb::BLACK,
+            sky: Sky::uniform(Rgb::splat(0.4)),
+        },
+    };
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let mut tree = hall::record::RayTree::new();
+    tracer.trace_with(&host, -d, d, &mut tree).unwrap();
+    let r = tree
+        .nodes
+        .iter()
+        .find(|n| n.kind == RayKind::Reflection && n.parent == Some(0))
+        .expect("the reflected ray");
+    assert_eq!(
+        r.direction,
+        reflect(-d, ng),
+        "the tangent {}",
+        reflect(-d, ns)
+    );
+    assert!(r.direction.dot(ng) > 0.0);
+}
+
+/// A transmitted ray must go below the surface: where the shading normal refracts the ray
+/// exactly into the geometric tangent plane (T·Ng = 0), the tracer refracts it about the
+/// geometric normal instead, which here is total internal reflection: no transmitted ray. The
+/// ray leaves glass (Ng = +Y outward, the shading normal tilted 30°) 64.73° from the normal, and
+/// its direction is searched ulp by ulp for a T·Ng of exactly 0 in f32, as the tracer computes
+/// it (the dielectric's refraction is `refract`'s, bit for bit).
+#[test]
+fn a_refraction_into_the_tangent_plane_is_refracted_about_the_geometric_normal() {
+    use hall::optics::refract;
+    let glass = Material {
+        tt: Attenuation::None,
+        ..Material::glass()
+    };
+    let (eta_v, eta_t) = (glass.ior, Settings::default().outside.ior);
+    let ng = Vec3::Y;
+    let ns = hall::scene::unit_normal(Vec3::new(
+        0.0,
+        30f32.to_radians().cos(),
+        30f32.to_radians().sin(),
+    ))
+    .unwrap();
+    let near = Vec3::new(
+        0.0,
+        64.7334f32.to_radians().cos(),
+        64.7334f32.to_radians().sin(),
+    );
+    let step = |x: f32, k: i32| f32::from_bits((x.to_bits() as i32 + k) as u32);
+    // Leaving: the frame's normals are the hit's, negated, on the viewer's (inner) side.
+    let tangent = |d: Vec3| refract(-d, -ns, eta_v, eta_t).filter(|t| t.dot(-ng) == 0.0);
+    let d = (-200..=200)
+        .flat_map(|i| (-40..=40).map(move |j| Vec3::new(0.0, step(near.y, i), step(near.z, j))))
+        .find(|&d| hall::scene::unit_normal(d) == Some(d) && tangent(d).is_some())
+        .expect("a direction whose refraction is exactly tangent");
+    assert!(
+        refract(-d, -ng, eta_v, eta_t).is_none(),
+        "about Ng it is total internal reflection"
+    );
+    let host = OnePrimaryHit {
+        hit: hall::Hit {
+            t: 1.0,
+            point: Vec3::ZERO,
+            geometric_normal: ng,
+            shading_normal: ns,
+            error: 0.0,
+            material: 0,
+            diffuse: None,
+        },
+        scene: ListScene {
+            solids: Vec::new(),
+            shapes: Vec::new(),
+            materials: Materials::new(vec![glass]).unwrap(),
+            lights: Lights::default(),
+            ambient: Rgb::BLACK,
+            sky: Sky::uniform(Rgb::splat(0.4)),
+        },
+    };
+    let tracer = Tracer::new(Settings::default()).unwrap();
+    let mut tree = hall::record::RayTree::new();
+    tracer.trace_with(&host, -d, d, &mut tree).unwrap();
+    let children: Vec<RayKind> = tree
+        .nodes
+        .iter()
+        .filter(|n| n.parent == Some(0))
+        .map(|n| n.kind)
+        .collect();
+    assert_eq!(
+        children,
+        [RayKind::Reflection],
+        "the tangent {:?}",
+        tangent(d)
+    );
+}

@@ -198,6 +198,50 @@ fn facing_perfect_mirrors_end_at_the_depth_cap_whatever_the_max_depth() {
     assert!(r.color.is_finite());
 }
 
+/// A child whose weight underflows to exactly 0 (the product of its ancestors' weights below
+/// the smallest subnormal) is not traced, even with ε = 0, which cuts nothing: facing mirrors
+/// reflecting 1e-20 each give the primary ray two reflections (weights 1e-20 and 1e-40, a
+/// subnormal) and no third (1e-60 rounds to 0), where tracing on would reach the depth cap.
+#[test]
+fn a_child_whose_weight_underflows_to_zero_is_not_traced() {
+    let faint = Material {
+        fsr: Fresnel::Constant(Rgb::splat(1e-20)),
+        ..Material::mirror()
+    };
+    let plane = |z: f32, n: Vec3| {
+        Shape::Plane(Plane::infinite(
+            Vec3::new(0.0, 0.0, z),
+            n,
+            Surface::Uniform(0),
+        ))
+    };
+    let scene = ListScene {
+        solids: Vec::new(),
+        shapes: vec![plane(-1.0, Vec3::Z), plane(1.0, -Vec3::Z)],
+        materials: Materials::new(vec![faint]).unwrap(),
+        lights: Lights::default(),
+        ambient: Rgb::splat(0.1),
+        sky: Sky::uniform(Rgb::splat(0.5)),
+    };
+    let t = Tracer::new(Settings {
+        max_depth: MAX_DEPTH_CAP,
+        epsilon: 0.0,
+        ..Settings::default()
+    })
+    .unwrap();
+    let r = t
+        .trace(&scene, Vec3::ZERO, Vec3::new(0.2, 0.0, 1.0))
+        .unwrap();
+    assert_eq!(
+        (r.counters.nodes, r.counters.deepest),
+        (3, 2),
+        "{:?}",
+        r.counters
+    );
+    assert_eq!((r.counters.cut_by_epsilon, r.counters.cut_by_depth), (0, 0));
+    assert!(r.color.is_finite());
+}
+
 /// Half-reflecting, half-transmitting "glass" with a constant Fresnel `f` (kst = ksr = 1, no
 /// diffuse part, a broad highlight), index-matched to the air outside so that no ray is ever
 /// totally reflected: every node has both children.
