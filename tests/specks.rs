@@ -330,9 +330,10 @@ fn measure(
         if fails(got) {
             count.traced += 1;
         }
-        // The tracer's offset, reproduced: the side the secondary ray leaves on.
+        // The tracer's offset, reproduced: the side the secondary ray leaves on (a primary ray
+        // in the tangent plane arrives from the outside).
         let ng = unit_normal(hit.geometric_normal).unwrap();
-        let front = if ng.dot(primary.direction) < 0.0 {
+        let front = if ng.dot(primary.direction) <= 0.0 {
             ng
         } else {
             -ng
