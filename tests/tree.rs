@@ -161,6 +161,26 @@ fn cut_branches_return_what_the_bottom_setting_says() {
 // ---------------------------------------------------------------------------------------------
 // Termination: the depth cap and the ray budget
 
+/// Two infinite planes of material `m` facing each other across z = ±1, lit by `lights`,
+/// with an ambient of 0.1 and a sky of 0.5.
+fn facing_mirrors(m: Material, lights: Lights) -> ListScene {
+    let plane = |z: f32, n: Vec3| {
+        Shape::Plane(Plane::infinite(
+            Vec3::new(0.0, 0.0, z),
+            n,
+            Surface::Uniform(0),
+        ))
+    };
+    ListScene {
+        solids: Vec::new(),
+        shapes: vec![plane(-1.0, Vec3::Z), plane(1.0, -Vec3::Z)],
+        materials: Materials::new(vec![m]).unwrap(),
+        lights,
+        ambient: Rgb::splat(0.1),
+        sky: Sky::uniform(Rgb::splat(0.5)),
+    }
+}
+
 #[test]
 fn facing_perfect_mirrors_end_at_the_depth_cap_whatever_the_max_depth() {
     // Perfect mirrors facing each other: the weight never falls, so a naive recursion without
@@ -169,21 +189,8 @@ fn facing_perfect_mirrors_end_at_the_depth_cap_whatever_the_max_depth() {
         fsr: Fresnel::Constant(Rgb::WHITE),
         ..Material::mirror()
     };
-    let plane = |z: f32, n: Vec3| {
-        Shape::Plane(Plane::infinite(
-            Vec3::new(0.0, 0.0, z),
-            n,
-            Surface::Uniform(0),
-        ))
-    };
-    let scene = ListScene {
-        solids: Vec::new(),
-        shapes: vec![plane(-1.0, Vec3::Z), plane(1.0, -Vec3::Z)],
-        materials: Materials::new(vec![perfect]).unwrap(),
-        lights: Lights::new(vec![Light::point(Vec3::new(0.0, 0.5, 0.0), Rgb::WHITE)]).unwrap(),
-        ambient: Rgb::splat(0.1),
-        sky: Sky::uniform(Rgb::splat(0.5)),
-    };
+    let lights = Lights::new(vec![Light::point(Vec3::new(0.0, 0.5, 0.0), Rgb::WHITE)]).unwrap();
+    let scene = facing_mirrors(perfect, lights);
     let t = Tracer::new(Settings {
         max_depth: u32::MAX,
         epsilon: 0.0,
@@ -208,21 +215,7 @@ fn a_child_whose_weight_underflows_to_zero_is_not_traced() {
         fsr: Fresnel::Constant(Rgb::splat(1e-20)),
         ..Material::mirror()
     };
-    let plane = |z: f32, n: Vec3| {
-        Shape::Plane(Plane::infinite(
-            Vec3::new(0.0, 0.0, z),
-            n,
-            Surface::Uniform(0),
-        ))
-    };
-    let scene = ListScene {
-        solids: Vec::new(),
-        shapes: vec![plane(-1.0, Vec3::Z), plane(1.0, -Vec3::Z)],
-        materials: Materials::new(vec![faint]).unwrap(),
-        lights: Lights::default(),
-        ambient: Rgb::splat(0.1),
-        sky: Sky::uniform(Rgb::splat(0.5)),
-    };
+    let scene = facing_mirrors(faint, Lights::default());
     let t = Tracer::new(Settings {
         max_depth: MAX_DEPTH_CAP,
         epsilon: 0.0,
