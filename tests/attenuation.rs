@@ -5,6 +5,7 @@
 
 mod common;
 use common::host::clear_ball;
+use common::scenes::DefaultWalk;
 use hall::shading::{self, ShadingGeometry};
 use hall::shapes::{ListScene, Shape, Sky, Sphere, Surface};
 use hall::{
@@ -115,28 +116,6 @@ fn attenuation_keeps_its_limits_at_zero_and_infinite_distance() {
 // ---------------------------------------------------------------------------------------------
 // Along the rays through a medium
 
-/// A scene that keeps only the list scene's closest hits, so that its shadow rays take the
-/// default occlusion walk (`hall::scene::occlusion_by_closest_hit`, the one mesh hosts use).
-struct ClosestHitOnly(ListScene);
-
-impl Scene for ClosestHitOnly {
-    fn intersect(&self, ray: &Ray) -> Option<hall::Hit> {
-        self.0.intersect(ray)
-    }
-    fn materials(&self) -> &Materials {
-        self.0.materials()
-    }
-    fn lights(&self) -> &Lights {
-        self.0.lights()
-    }
-    fn ambient(&self) -> Rgb {
-        self.0.ambient()
-    }
-    fn background(&self, direction: Vec3) -> Rgb {
-        self.0.background(direction)
-    }
-}
-
 /// The attenuations of the tests and what they leave of a 2-unit chord: T^2 for T = 0.5,
 /// 1/(1 + a·2) for a = 1.
 const CASES: [(Attenuation, f32); 2] = [
@@ -156,9 +135,8 @@ fn shadow_rays_through_a_medium_are_attenuated_over_the_chord() {
             ..Ray::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z)
         };
         let list = scene.occlusion(&ray, Offset::Robust).unwrap();
-        let walk = ClosestHitOnly(scene.clone())
-            .occlusion(&ray, Offset::Robust)
-            .unwrap();
+        // The default walk (`hall::scene::occlusion_by_closest_hit`, the one mesh hosts use).
+        let walk = DefaultWalk(&scene).occlusion(&ray, Offset::Robust).unwrap();
         for (who, got) in [("list scene", list), ("closest-hit walk", walk)] {
             for x in [got.r, got.g, got.b] {
                 assert!(
@@ -185,7 +163,7 @@ fn traced_rays_through_a_medium_are_attenuated_over_the_chord() {
             r.color
         );
         let r = tracer
-            .trace(&ClosestHitOnly(scene), Vec3::new(0.0, 0.0, -5.0), Vec3::Z)
+            .trace(&DefaultWalk(&scene), Vec3::new(0.0, 0.0, -5.0), Vec3::Z)
             .unwrap();
         assert!(
             (r.color.r - expected).abs() <= 1e-5,

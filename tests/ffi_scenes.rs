@@ -11,7 +11,7 @@
 mod common;
 use common::c_host::{CHost, c_desc, c_hit, c_lights, c_materials, c_ray, rust_ray};
 use common::c_twins::*;
-use common::scenes::DefaultWalk;
+use common::scenes::{DefaultWalk, scene_data_of};
 use core::cell::{Cell, RefCell};
 use core::ffi::c_void;
 use hall::ffi::*;
@@ -54,18 +54,7 @@ impl Scene for Plain<'_> {
     fn occlusion(&self, ray: &Ray, offset: Offset) -> Result<Rgb, Problem> {
         self.0.occlusion(ray, offset)
     }
-    fn materials(&self) -> &Materials {
-        self.0.materials()
-    }
-    fn lights(&self) -> &Lights {
-        self.0.lights()
-    }
-    fn ambient(&self) -> Rgb {
-        self.0.ambient()
-    }
-    fn background(&self, d: Vec3) -> Rgb {
-        self.0.background(d)
-    }
+    scene_data_of!(0);
 }
 
 /// The default scene's pixels through `hall_trace_batch`, `hall_trace_colors` and `hall_trace`
@@ -277,18 +266,7 @@ impl Scene for Recording<'_> {
         self.record(ray, true);
         self.scene.occlusion(ray, offset)
     }
-    fn materials(&self) -> &Materials {
-        self.scene.materials()
-    }
-    fn lights(&self) -> &Lights {
-        self.scene.lights()
-    }
-    fn ambient(&self) -> Rgb {
-        self.scene.ambient()
-    }
-    fn background(&self, d: Vec3) -> Rgb {
-        self.scene.background(d)
-    }
+    scene_data_of!(scene);
 }
 
 /// The callbacks see the rays the Rust scene sees, in the same order, bit for bit, with their

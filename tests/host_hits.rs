@@ -5,7 +5,7 @@
 mod common;
 
 use common::c_host::{c_lights, c_materials};
-use common::scenes::{DefaultWalk, bits, glass_sphere, lights};
+use common::scenes::{DefaultWalk, bits, glass_sphere, lights, scene_data_of};
 use hall::RayKind;
 use hall::attenuation::Attenuation;
 use hall::render::Camera;
@@ -63,18 +63,7 @@ impl hall::Scene for EntryHits {
     fn intersect(&self, ray: &hall::Ray) -> Option<hall::Hit> {
         self.hit(ray)
     }
-    fn materials(&self) -> &Materials {
-        self.scene.materials()
-    }
-    fn lights(&self) -> &Lights {
-        self.scene.lights()
-    }
-    fn ambient(&self) -> Rgb {
-        self.scene.ambient()
-    }
-    fn background(&self, d: Vec3) -> Rgb {
-        self.scene.background(d)
-    }
+    scene_data_of!(scene);
 }
 
 /// Rays through the sphere (a few hit the floor beside it).
@@ -242,18 +231,7 @@ impl hall::Scene for Counting<'_> {
     fn occlusion(&self, ray: &hall::Ray, offset: Offset) -> Result<Rgb, Problem> {
         self.scene.occlusion(ray, offset)
     }
-    fn materials(&self) -> &Materials {
-        self.scene.materials()
-    }
-    fn lights(&self) -> &Lights {
-        self.scene.lights()
-    }
-    fn ambient(&self) -> Rgb {
-        self.scene.ambient()
-    }
-    fn background(&self, d: Vec3) -> Rgb {
-        self.scene.background(d)
-    }
+    scene_data_of!(scene);
 }
 
 /// Tracing from the primary hit the host found (here the scene's own answer for the unit
@@ -908,18 +886,47 @@ impl hall::Scene for OnePrimaryHit {
     fn intersect(&self, ray: &hall::Ray) -> Option<hall::Hit> {
         (ray.kind == RayKind::Primary).then_some(self.hit)
     }
-    fn materials(&self) -> &Materials {
-        self.scene.materials()
+    scene_data_of!(scene);
+}
+
+impl OnePrimaryHit {
+    /// A hit at the origin at t = 1 with normals `ng` and `ns` (unit), of `material`, under a
+    /// uniform sky of 0.4, with no lights and no ambient.
+    fn new(ng: Vec3, ns: Vec3, material: Material) -> Self {
+        Self {
+            hit: hall::Hit {
+                t: 1.0,
+                point: Vec3::ZERO,
+                geometric_normal: ng,
+                shading_normal: ns,
+                error: 0.0,
+                material: 0,
+                diffuse: None,
+            },
+            scene: ListScene {
+                solids: Vec::new(),
+                shapes: Vec::new(),
+                materials: Materials::new(vec![material]).unwrap(),
+                lights: Lights::default(),
+                ambient: Rgb::BLACK,
+                sky: Sky::uniform(Rgb::splat(0.4)),
+            },
+        }
     }
-    fn lights(&self) -> &Lights {
-        self.scene.lights()
+
+    /// The recorded tree of the primary ray along `d` (unit) from `-d`, which meets the hit.
+    fn tree(&self, d: Vec3) -> hall::record::RayTree {
+        let tracer = Tracer::new(Settings::default()).unwrap();
+        let mut tree = hall::record::RayTree::new();
+        tracer.trace_with(self, -d, d, &mut tree).unwrap();
+        tree
     }
-    fn ambient(&self) -> Rgb {
-        self.scene.ambient()
-    }
-    fn background(&self, d: Vec3) -> Rgb {
-        self.scene.background(d)
-    }
+}
+
+/// The float whose bit pattern is `x`'s plus `k`: `x` moved |k| units in the last place, away
+/// from 0 for k > 0 (for a result of `x`'s sign).
+fn ulps(x: f32, k: i32) -> f32 {
+    f32::from_bits((x.to_bits() as i32 + k) as u32)
 }
 
 /// A reflected ray must leave the surface: where the shading normal mirrors the ray exactly
@@ -936,9 +943,8 @@ fn a_reflection_into_the_tangent_plane_is_mirrored_about_the_geometric_normal() 
     );
     let ns = hall::scene::unit_normal(ns).unwrap();
     let near = Vec3::new(0.0, -30f32.to_radians().cos(), -30f32.to_radians().sin());
-    let step = |x: f32, k: i32| f32::from_bits((x.to_bits() as i32 + k) as u32);
     let d = (-40..=40)
-        .flat_map(|i| (-40..=40).map(move |j| Vec3::new(0.0, step(near.y, i), step(near.z, j))))
+        .flat_map(|i| (-40..=40).map(move |j| Vec3::new(0.0, ulps(near.y, i), ulps(near.z, j))))
         .find(|&d| {
             let Some(u) = hall::scene::unit_normal(d) else {
                 return false;
@@ -946,28 +952,7 @@ fn a_reflection_into_the_tangent_plane_is_mirrored_about_the_geometric_normal() 
             u == d && ns.dot(-u) > 0.0 && reflect(-u, ns).dot(ng) == 0.0
         })
         .expect("a direction whose reflection is exactly tangent");
-    let host = OnePrimaryHit {
-        hit: hall::Hit {
-            t: 1.0,
-            point: Vec3::ZERO,
-            geometric_normal: ng,
-            shading_normal: ns,
-            error: 0.0,
-            material: 0,
-            diffuse: None,
-        },
-        scene: ListScene {
-            solids: Vec::new(),
-            shapes: Vec::new(),
-            materials: Materials::new(vec![Material::mirror()]).unwrap(),
-            lights: Lights::default(),
-            ambient: Rgb::BLACK,
-            sky: Sky::uniform(Rgb::splat(0.4)),
-        },
-    };
-    let tracer = Tracer::new(Settings::default()).unwrap();
-    let mut tree = hall::record::RayTree::new();
-    tracer.trace_with(&host, -d, d, &mut tree).unwrap();
+    let tree = OnePrimaryHit::new(ng, ns, Material::mirror()).tree(d);
     let r = tree
         .nodes
         .iter()
@@ -1008,39 +993,17 @@ fn a_refraction_into_the_tangent_plane_is_refracted_about_the_geometric_normal()
         64.7334f32.to_radians().cos(),
         64.7334f32.to_radians().sin(),
     );
-    let step = |x: f32, k: i32| f32::from_bits((x.to_bits() as i32 + k) as u32);
     // Leaving: the frame's normals are the hit's, negated, on the viewer's (inner) side.
     let tangent = |d: Vec3| refract(-d, -ns, eta_v, eta_t).filter(|t| t.dot(-ng) == 0.0);
     let d = (-200..=200)
-        .flat_map(|i| (-40..=40).map(move |j| Vec3::new(0.0, step(near.y, i), step(near.z, j))))
+        .flat_map(|i| (-40..=40).map(move |j| Vec3::new(0.0, ulps(near.y, i), ulps(near.z, j))))
         .find(|&d| hall::scene::unit_normal(d) == Some(d) && tangent(d).is_some())
         .expect("a direction whose refraction is exactly tangent");
     assert!(
         refract(-d, -ng, eta_v, eta_t).is_none(),
         "about Ng it is total internal reflection"
     );
-    let host = OnePrimaryHit {
-        hit: hall::Hit {
-            t: 1.0,
-            point: Vec3::ZERO,
-            geometric_normal: ng,
-            shading_normal: ns,
-            error: 0.0,
-            material: 0,
-            diffuse: None,
-        },
-        scene: ListScene {
-            solids: Vec::new(),
-            shapes: Vec::new(),
-            materials: Materials::new(vec![glass]).unwrap(),
-            lights: Lights::default(),
-            ambient: Rgb::BLACK,
-            sky: Sky::uniform(Rgb::splat(0.4)),
-        },
-    };
-    let tracer = Tracer::new(Settings::default()).unwrap();
-    let mut tree = hall::record::RayTree::new();
-    tracer.trace_with(&host, -d, d, &mut tree).unwrap();
+    let tree = OnePrimaryHit::new(ng, ns, glass).tree(d);
     let children: Vec<RayKind> = tree
         .nodes
         .iter()

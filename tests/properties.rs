@@ -8,6 +8,7 @@
 //! Tolerances are stated in units of `EPS` = f32::EPSILON (2⁻²³, two rounding errors).
 
 mod common;
+use common::scenes::scene_data_of;
 use glam::Vec3;
 use hall::fresnel::{f0_from_indices, fresnel_dielectric, fresnel_schlick_dielectric};
 use hall::shading::{self, LightTerms, PowerMethod};
@@ -1287,18 +1288,7 @@ impl hall::Scene for Walked<'_> {
         self.calls.set(self.calls.get() + 1);
         self.scene.intersect(ray)
     }
-    fn materials(&self) -> &hall::Materials {
-        self.scene.materials()
-    }
-    fn lights(&self) -> &hall::Lights {
-        self.scene.lights()
-    }
-    fn ambient(&self) -> Rgb {
-        self.scene.ambient()
-    }
-    fn background(&self, d: Vec3) -> Rgb {
-        self.scene.background(d)
-    }
+    scene_data_of!(scene);
 }
 
 proptest! {

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::scenes::{bits, glass_sphere, lights};
+use common::scenes::{bits, glass_sphere, lights, scene_data_of};
 use hall::RayKind;
 use hall::attenuation::Attenuation;
 use hall::record::{Outcome, RayTree};
@@ -101,18 +101,7 @@ impl hall::Scene for NoErrorBounds<'_> {
     fn occlusion(&self, ray: &hall::Ray, offset: Offset) -> Result<Rgb, Problem> {
         self.0.occlusion(ray, offset)
     }
-    fn materials(&self) -> &Materials {
-        self.0.materials()
-    }
-    fn lights(&self) -> &Lights {
-        self.0.lights()
-    }
-    fn ambient(&self) -> Rgb {
-        self.0.ambient()
-    }
-    fn background(&self, d: Vec3) -> Rgb {
-        self.0.background(d)
-    }
+    scene_data_of!(0);
 }
 
 fn render_dyn(tracer: &Tracer, scene: &dyn hall::Scene, cam: &Camera) -> Vec<[u8; 3]> {
@@ -238,10 +227,11 @@ fn facing_mirrors_give_exact_counters_for_each_depth() {
     }
 }
 
+/// One ray onto a glass plane lit from above has exact counters: at depth 1 the primary ray's
+/// node casts a shadow ray, a reflected ray and a transmitted ray, both of which escape; at
+/// depth 0 it casts the shadow ray alone, and the depth cuts both children.
 #[test]
 fn glass_plane_gives_exact_counters() {
-    // One glass plane, a light above: the primary ray's node casts a shadow ray, a reflected ray
-    // and a transmitted ray, both of which escape.
     let scene = ListScene {
         solids: Vec::new(),
         shapes: vec![Shape::Plane(Plane::infinite(
@@ -254,17 +244,17 @@ fn glass_plane_gives_exact_counters() {
         ambient: Rgb::BLACK,
         sky: Sky::uniform(Rgb::splat(0.5)),
     };
-    let dir = Vec3::new(0.3, -1.0, 0.0);
-    let tracer = Tracer::new(Settings {
-        max_depth: 1,
-        epsilon: 0.0,
-        ..Settings::default()
-    })
-    .unwrap();
-    let c = tracer
-        .trace(&scene, Vec3::new(0.0, 1.0, 0.0), dir)
-        .unwrap()
-        .counters;
+    let counters = |max_depth| {
+        let settings = Settings {
+            max_depth,
+            epsilon: 0.0,
+            ..Settings::default()
+        };
+        let tracer = Tracer::new(settings).unwrap();
+        let r = tracer.trace(&scene, Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.3, -1.0, 0.0));
+        r.unwrap().counters
+    };
+    let c = counters(1);
     assert_eq!(
         (c.primary, c.shadow, c.reflection, c.transmission),
         (1, 1, 1, 1)
@@ -273,16 +263,7 @@ fn glass_plane_gives_exact_counters() {
         (c.nodes, c.deepest, c.cut_by_depth, c.cut_by_epsilon),
         (1, 1, 0, 0)
     );
-    let tracer = Tracer::new(Settings {
-        max_depth: 0,
-        epsilon: 0.0,
-        ..Settings::default()
-    })
-    .unwrap();
-    let c = tracer
-        .trace(&scene, Vec3::new(0.0, 1.0, 0.0), dir)
-        .unwrap()
-        .counters;
+    let c = counters(0);
     assert_eq!(
         (c.primary, c.shadow, c.reflection, c.transmission),
         (1, 1, 0, 0)

@@ -2,6 +2,7 @@
 //! wrapper that records and checks those rays and can replace the hits' error bounds
 //! ([`Wrapped`]), a scene answering with a closure ([`Probe`]), and small scenes.
 
+use super::scenes::scene_data_of;
 use core::cell::{Cell, RefCell};
 use glam::DVec3;
 use hall::offset::{MAX_COORDINATE, in_range};
@@ -179,18 +180,7 @@ impl<S: Scene + ?Sized> Scene for Wrapped<'_, S> {
             self.inner.occlusion(ray, offset)
         }
     }
-    fn materials(&self) -> &Materials {
-        self.inner.materials()
-    }
-    fn lights(&self) -> &Lights {
-        self.inner.lights()
-    }
-    fn ambient(&self) -> Rgb {
-        self.inner.ambient()
-    }
-    fn background(&self, direction: Vec3) -> Rgb {
-        self.inner.background(direction)
-    }
+    scene_data_of!(inner);
 }
 
 /// How a [`Probe`] answers a closest-hit query.

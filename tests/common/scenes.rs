@@ -1,8 +1,32 @@
-//! Scenes and helpers the tree's test files share: spheres, light tables, a color's bits, and
-//! a scene's geometry with the default occlusion walk.
+//! Scenes and helpers the tree's test files share: spheres, light tables, a color's bits, a
+//! scene's geometry with the default occlusion walk, and [`scene_data_of`] for hosts around
+//! another scene.
 
 use hall::shapes::{ListScene, Shape, Sphere, Surface};
-use hall::{Light, Lights, Materials, Rgb, Scene, Vec3};
+use hall::{Light, Lights, Rgb, Scene, Vec3};
+
+/// The four `Scene` methods a host around another scene passes through unchanged
+/// (`materials`, `lights`, `ambient` and `background`), answered by the field `$f` of `self`
+/// (a name or a tuple index; a scene or a reference to one), in an `impl Scene` block:
+/// `impl Scene for Host { fn intersect(..) -> .. { .. } scene_data_of!(scene); }`, with
+/// `hall::Scene` in scope.
+macro_rules! scene_data_of {
+    ($f:tt) => {
+        fn materials(&self) -> &hall::Materials {
+            self.$f.materials()
+        }
+        fn lights(&self) -> &hall::Lights {
+            self.$f.lights()
+        }
+        fn ambient(&self) -> hall::Rgb {
+            self.$f.ambient()
+        }
+        fn background(&self, direction: hall::Vec3) -> hall::Rgb {
+            self.$f.background(direction)
+        }
+    };
+}
+pub(crate) use scene_data_of;
 
 /// A sphere of material `m` (an index into its scene's table).
 pub fn glass_sphere(center: Vec3, radius: f32, m: u32) -> Shape {
@@ -30,18 +54,7 @@ impl Scene for DefaultWalk<'_> {
     fn intersect(&self, ray: &hall::Ray) -> Option<hall::Hit> {
         self.0.intersect(ray)
     }
-    fn materials(&self) -> &Materials {
-        self.0.materials()
-    }
-    fn lights(&self) -> &Lights {
-        self.0.lights()
-    }
-    fn ambient(&self) -> Rgb {
-        self.0.ambient()
-    }
-    fn background(&self, d: Vec3) -> Rgb {
-        self.0.background(d)
-    }
+    scene_data_of!(0);
 }
 
 /// The distance along `o + t·d` to triangle `v` by the textbook Möller–Trumbore test in f32,
