@@ -390,6 +390,47 @@ fn the_shadow_walks_host_calls_are_bounded_by_the_budget() {
     assert_eq!((k.shadow, k.cut_by_budget), (c.shadow, c.cut_by_budget));
 }
 
+/// A dispersive tree keeps its budget even when the budget covers (lights + 1) rays for every
+/// node of a binary tree of its depth: its splits give a node more children than two, so the
+/// tracer still checks each node's shadow rays against what is left. The prism scene under
+/// four lights, at depths 1 to 4 and budgets of exactly (4 + 1)·(2^(depth + 1) − 1), every
+/// pixel: no tree casts more rays than its budget, and some trees split and use all of it.
+#[test]
+fn a_dispersive_tree_keeps_a_budget_that_covers_a_binary_tree() {
+    let (mut scene, cam) = shapes::prism_scene(1.0);
+    let first = scene.lights.as_slice()[0];
+    let mut four = vec![first];
+    for (i, x) in [-3.0f32, 3.0, 6.0].into_iter().enumerate() {
+        let at = Vec3::new(x, 4.0 + i as f32, 2.0);
+        four.push(Light::point(at, Rgb::splat(2.0)));
+    }
+    scene.lights = lights(four);
+    let (w, h) = (32, 24);
+    let mut full = 0;
+    for max_depth in 1..=4u32 {
+        let budget = 5 * ((2u32 << max_depth) - 1);
+        let settings = Settings {
+            max_depth,
+            ray_budget: budget,
+            ..Settings::default()
+        };
+        let tracer = Tracer::new(settings).unwrap();
+        for (x, y) in (0..h).flat_map(|y| (0..w).map(move |x| (x, y))) {
+            let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+            let c = tracer.trace(&scene, o, d).unwrap().counters;
+            assert!(
+                c.rays() <= u64::from(budget),
+                "depth {max_depth}, ({x}, {y}): {} rays, budget {budget}: {c:?}",
+                c.rays()
+            );
+            if c.splits > 0 && c.rays() == u64::from(budget) {
+                full += 1;
+            }
+        }
+    }
+    assert!(full > 0, "no split tree used its whole budget");
+}
+
 // ---------------------------------------------------------------------------------------------
 // The stack the deepest tree needs.
 
