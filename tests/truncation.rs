@@ -145,6 +145,38 @@ fn scenes() -> Vec<(&'static str, ListScene, Camera)> {
     v
 }
 
+/// The color-only bounded trace (`trace_color_bounded_into`) is the bounded trace
+/// (`trace_bounded`): the same color and counters, the cut bound included, bit for bit, with
+/// and without an error budget, over a grid of pixels of the example scenes.
+#[test]
+fn color_only_bounded_traces_are_the_bounded_traces_bit_for_bit() {
+    let bits = |c: hall::Rgb| [c.r, c.g, c.b].map(f32::to_bits);
+    for (name, scene, cam) in scenes() {
+        for error_budget in [0.0, 1e-3] {
+            let settings = Settings {
+                error_budget,
+                ..Settings::default()
+            };
+            let tracer = Tracer::new(settings).unwrap();
+            let b = tracer.radiance_bound(&scene);
+            for (x, y) in (0..H)
+                .step_by(3)
+                .flat_map(|y| (0..W).step_by(3).map(move |x| (x, y)))
+            {
+                let (o, d) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, W, H);
+                let t = tracer.trace_bounded(&scene, &b, o, d).unwrap();
+                let mut c = Counters::default();
+                let color = tracer
+                    .trace_color_bounded_into(&scene, &b, o, d, &mut c)
+                    .unwrap();
+                let at = format!("{name}, budget {error_budget}, ({x}, {y})");
+                assert_eq!(bits(color), bits(t.color), "{at}");
+                assert_eq!(c, t.counters, "{at}");
+            }
+        }
+    }
+}
+
 /// Every pixel of the example scenes, at the default settings and at coarser ones (ε = 1/64,
 /// depth 4, a light ε of 1/256, a budget of 24 rays), is within its bound plus the allowance.
 /// (The bound is loose there, docs/stability.md: a halved one would pass these scenes; the
