@@ -511,6 +511,51 @@ fn ray_weights_share_fresnel_only_for_the_same_factor() {
     }
 }
 
+/// At an index no material or medium can have (0, negative, NaN or infinite, on either side of
+/// the surface), glass's combined ray weights are still what `reflection_weight`,
+/// `transmission_weight` and `refract` give, bit for bit, at every angle (grazing and normal
+/// incidence, either side): no refracted ray, and the same two weights.
+#[test]
+fn ray_weights_at_an_invalid_index_are_the_separate_functions() {
+    use hall::{ShadingGeometry, shading};
+    let m = Material {
+        tt: Attenuation::None,
+        ..Material::glass()
+    };
+    let bits = |c: Rgb| [c.r, c.g, c.b].map(f32::to_bits);
+    for bad in [0.0, -0.0, -1.5, f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+        for (eta_v, eta_t) in [(bad, hall::ior::GLASS), (hall::ior::AIR, bad), (bad, bad)] {
+            for v in [
+                Vec3::new(0.6, 0.0, 0.8),
+                Vec3::Z,
+                Vec3::X,
+                Vec3::new(0.0, 0.6, -0.8),
+            ] {
+                let g = ShadingGeometry {
+                    n: Vec3::Z,
+                    v,
+                    eta_v,
+                    eta_t,
+                };
+                let w = shading::ray_weights(&m, &g);
+                let at = format!("η {eta_v} / {eta_t}, V {v}");
+                assert_eq!(
+                    bits(w.reflection),
+                    bits(shading::reflection_weight(&m, &g)),
+                    "{at}"
+                );
+                assert_eq!(
+                    bits(w.transmission),
+                    bits(shading::transmission_weight(&m, &g)),
+                    "{at}"
+                );
+                assert_eq!(w.refracted, None, "{at}");
+                assert_eq!(refract(v, g.n, eta_v, eta_t), None, "{at}");
+            }
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Zero, NaN and infinite input
 
