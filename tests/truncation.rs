@@ -654,6 +654,59 @@ fn a_budget_cuts_a_light_whose_share_fits() {
     );
 }
 
+/// A budget spent to the last bit is kept: a cut whose loss is exactly what is left of the
+/// target fits, the ray is then within its target (not over it), and a later cut that would
+/// lose anything more does not fit, however small its weight. On a floor whose lights have a
+/// weight far below the light ε (kd = 10⁻⁹), the target is set to the first light's loss,
+/// measured alone (a light's loss is an f32, so the f32 target holds it exactly): that light
+/// is cut, the second gets its shadow ray.
+#[test]
+fn a_budget_spent_exactly_is_kept_and_not_exceeded() {
+    use hall::shapes::{Plane, Shape, Sky, Surface};
+    use hall::{Light, Lights, Material, Materials, Rgb, Vec3};
+    let a = Light::point(Vec3::new(0.0, 2.0, 0.0), Rgb::WHITE);
+    let b = Light::point(Vec3::new(1.0, 2.0, 0.0), Rgb::splat(0.5));
+    let budgeted = |lights: Vec<Light>, error_budget: f32| {
+        let scene = ListScene {
+            shapes: vec![Shape::Plane(Plane {
+                point: Vec3::ZERO,
+                normal: Vec3::Y,
+                surface: Surface::Uniform(0),
+                extent: f32::INFINITY,
+            })],
+            solids: vec![],
+            materials: Materials::new(vec![Material {
+                kdr: 1e-9,
+                ..Material::matte(Rgb::WHITE)
+            }])
+            .unwrap(),
+            lights: Lights::new(lights).unwrap(),
+            ambient: Rgb::BLACK,
+            sky: Sky::uniform(Rgb::BLACK),
+        };
+        let settings = Settings {
+            error_budget,
+            ..Settings::default()
+        };
+        let tracer = Tracer::new(settings).unwrap();
+        let bound = tracer.radiance_bound(&scene);
+        let (o, d) = (Vec3::new(0.0, 1.0, 0.0), -Vec3::Y);
+        tracer.trace_bounded(&scene, &bound, o, d).unwrap().counters
+    };
+    let alone = budgeted(vec![a], 1.0);
+    assert_eq!((alone.cut_by_epsilon, alone.shadow), (1, 0), "{alone:?}");
+    let loss = alone.cut_bound;
+    assert!(loss > 0.0 && f64::from(loss as f32) == loss, "{loss}");
+    assert!(alone.cut_weight < f64::from(Settings::default().light_epsilon));
+    let c = budgeted(vec![a, b], loss as f32);
+    assert_eq!(
+        (c.cut_by_epsilon, c.shadow, c.over_budget),
+        (1, 1, 0),
+        "{c:?}"
+    );
+    assert_eq!(c.cut_bound, loss);
+}
+
 /// A wrong allocation fails: with the radiance bound halved, the budget thinks the mirror's
 /// reflected rays (each worth 1) cost 0.5 and cuts them within a target of 0.6, and the
 /// error, 1, exceeds the bound it reports; with the true bound it traces them.
