@@ -213,3 +213,48 @@ fn the_highlight_tail_shortcut_applies_exactly_where_its_bound_holds() {
     let below = Rgb::new(CUT_LEVEL_MIN, CUT_LEVEL_MIN.next_down(), CUT_LEVEL_MIN);
     assert_eq!(negligible_beyond(&plastic, kf, 0.5, below), f32::INFINITY);
 }
+
+/// The reflected highlight of a material without a diffuse term is cut (the light left
+/// unshaded) as soon as its bound allows, and never before: with k·F at most ksr·max F
+/// (0.5 · 0.25 = 2⁻³, the product of both) and the floor 2⁻²⁰, the light is cut at every
+/// direction where ksr·max F·e^(−n(1 − N·H)) is below a tenth of the floor (the cut's own
+/// threshold is a quarter of it), and shaded wherever that bound is the floor or more.
+#[test]
+fn the_reflected_highlight_is_cut_as_soon_as_its_bound_allows() {
+    use super::lights::light_terms_or_cut;
+    use crate::light::LightSample;
+    use crate::optics::half_vector;
+    let m = Material {
+        kdr: 0.0,
+        ksr: 0.5,
+        fsr: Fresnel::Constant(Rgb::splat(0.25)),
+        n: 2000.0,
+        specular_lobe: SpecularLobe::HalfVector,
+        ..Material::mirror()
+    };
+    let floor = 1.0 / 1_048_576.0;
+    let kf = 0.125f64;
+    let g = ShadingGeometry::facing(Vec3::Z, Vec3::Z, 1.0, 1.5);
+    let (mut cut, mut shaded) = (0, 0);
+    for i in 1..2000 {
+        // H at θ from N: L at 2θ from V = N.
+        let two_theta = i as f32 * 2e-4;
+        let l = Vec3::new(two_theta.sin(), 0.0, two_theta.cos());
+        let light = LightSample {
+            l,
+            distance: 1.0,
+            intensity: Rgb::WHITE,
+        };
+        let x = g.n.dot(half_vector(g.v, l));
+        let bound = kf * (-f64::from(m.n) * (1.0 - f64::from(x))).exp();
+        let r = light_terms_or_cut(&m, &g, &light, PowerMethod::Powf, floor, false);
+        if bound < f64::from(floor) / 10.0 {
+            assert!(r.is_none(), "N·H {x}: bound {bound:e} not cut");
+            cut += 1;
+        } else if bound >= f64::from(floor) {
+            assert!(r.is_some(), "N·H {x}: bound {bound:e} cut");
+            shaded += 1;
+        }
+    }
+    assert!(cut > 100 && shaded > 100, "{cut} cut, {shaded} shaded");
+}
