@@ -258,3 +258,46 @@ fn the_reflected_highlight_is_cut_as_soon_as_its_bound_allows() {
     }
     assert!(cut > 100 && shaded > 100, "{cut} cut, {shaded} shaded");
 }
+
+/// The transmitted highlight is cut as soon as its bound kst·max F allows, and never before,
+/// as the reflected one is (above): the Phong-like lobe t·L^n_t about the refracted direction
+/// t, seen straight down through glass (t = −N), for lights below at angle φ from t.
+#[test]
+fn the_transmitted_highlight_is_cut_as_soon_as_its_bound_allows() {
+    use super::lights::light_terms_or_cut;
+    use crate::light::LightSample;
+    let m = Material {
+        kdr: 0.0,
+        ksr: 0.0,
+        kst: 0.5,
+        fst: Fresnel::Constant(Rgb::splat(0.25)),
+        n_t: 2000.0,
+        transmission_lobe: TransmissionLobe::Phong,
+        ..Material::glass()
+    };
+    let floor = 1.0 / 1_048_576.0;
+    let kf = 0.125f64;
+    let g = ShadingGeometry::facing(Vec3::Z, Vec3::Z, 1.0, 1.5);
+    let t = crate::optics::refract(g.v, g.n, g.eta_v, g.eta_t).unwrap();
+    let (mut cut, mut shaded) = (0, 0);
+    for i in 1..2000 {
+        let phi = i as f32 * 1e-4;
+        let l = Vec3::new(phi.sin(), 0.0, -phi.cos());
+        let light = LightSample {
+            l,
+            distance: 1.0,
+            intensity: Rgb::WHITE,
+        };
+        let x = t.dot(l);
+        let bound = kf * (-f64::from(m.n_t) * (1.0 - f64::from(x))).exp();
+        let r = light_terms_or_cut(&m, &g, &light, PowerMethod::Powf, floor, false);
+        if bound < f64::from(floor) / 10.0 {
+            assert!(r.is_none(), "t·L {x}: bound {bound:e} not cut");
+            cut += 1;
+        } else if bound >= f64::from(floor) {
+            assert!(r.is_some(), "t·L {x}: bound {bound:e} cut");
+            shaded += 1;
+        }
+    }
+    assert!(cut > 100 && shaded > 100, "{cut} cut, {shaded} shaded");
+}
