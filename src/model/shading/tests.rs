@@ -301,3 +301,98 @@ fn the_transmitted_highlight_is_cut_as_soon_as_its_bound_allows() {
     }
     assert!(cut > 100 && shaded > 100, "{cut} cut, {shaded} shaded");
 }
+
+/// A highlight is cut only where its bound and the light's level are normal floats: with a
+/// zero floor, a subnormal weight ksr·max F, or a light so faint that floor·max(I) is below
+/// 2⁻¹⁰⁰, the sharp highlight the test above cuts is shaded in every direction.
+#[test]
+fn nothing_is_cut_without_a_normal_floor_weight_and_level() {
+    use super::lights::light_terms_or_cut;
+    use crate::light::LightSample;
+    let sharp = Material {
+        kdr: 0.0,
+        ksr: 0.5,
+        fsr: Fresnel::Constant(Rgb::splat(0.25)),
+        n: 2000.0,
+        specular_lobe: SpecularLobe::HalfVector,
+        ..Material::mirror()
+    };
+    let faint = Material {
+        ksr: 1e-40,
+        ..sharp.clone()
+    };
+    let g = ShadingGeometry::facing(Vec3::Z, Vec3::Z, 1.0, 1.5);
+    let floor = 1.0 / 1_048_576.0;
+    let light = |l: Vec3, i: f32| LightSample {
+        l,
+        distance: 1.0,
+        intensity: Rgb::splat(i),
+    };
+    let dim = 1.0 / 2_417_851_639_229_258_349_412_352.0; // 2⁻⁸¹: floor·I = 2⁻¹⁰¹
+    let mut cut_when_normal = 0;
+    for i in 1..2000 {
+        let two_theta = i as f32 * 2e-4;
+        let l = Vec3::new(two_theta.sin(), 0.0, two_theta.cos());
+        let terms = |m: &Material, floor: f32, i: f32| {
+            light_terms_or_cut(m, &g, &light(l, i), PowerMethod::Powf, floor, false)
+        };
+        if terms(&sharp, floor, 1.0).is_none() {
+            cut_when_normal += 1;
+        }
+        assert!(
+            terms(&sharp, 0.0, 1.0).is_some(),
+            "2θ {two_theta}: zero floor"
+        );
+        assert!(
+            terms(&faint, floor, 1.0).is_some(),
+            "2θ {two_theta}: subnormal weight"
+        );
+        assert!(
+            terms(&sharp, floor, dim).is_some(),
+            "2θ {two_theta}: level below 2⁻¹⁰⁰"
+        );
+    }
+    assert!(cut_when_normal > 100, "{cut_when_normal} cut");
+}
+
+/// A light exactly in the tangent plane (N·L = 0) lies on neither side: it gives no diffuse,
+/// reflected or transmitted term, even where the transmission lobe is bright just below it
+/// (a constant Fst, which does not vanish at grazing as a dielectric's does). The viewer is
+/// inside glass, the light grazing the air side along +x: the Phong-like lobe about the
+/// refracted ray is bright at 40° from N (inside the critical angle), the lobe about H' at 60°
+/// (where a facet can refract grazing light into V: −L·V > 1/1.5).
+#[test]
+fn a_light_in_the_tangent_plane_lights_neither_side() {
+    use super::lights::light_terms_or_cut;
+    use crate::light::LightSample;
+    let light = LightSample {
+        l: Vec3::X,
+        distance: 1.0,
+        intensity: Rgb::WHITE,
+    };
+    let below = LightSample {
+        l: Vec3::new(1.0, 0.0, -1e-3).normalize(),
+        ..light
+    };
+    for (lobe, degrees) in [
+        (TransmissionLobe::Phong, 40f32),
+        (TransmissionLobe::HalfVector, 60.0),
+    ] {
+        let a = degrees.to_radians();
+        let g = ShadingGeometry::facing(Vec3::new(-a.sin(), 0.0, a.cos()), Vec3::Z, 1.5, 1.0);
+        let m = Material {
+            kdr: 0.5,
+            fst: Fresnel::Constant(Rgb::splat(0.5)),
+            n_t: 1.0,
+            transmission_lobe: lobe,
+            ..Material::glass()
+        };
+        let terms = |l| light_terms_or_cut(&m, &g, l, PowerMethod::Powf, 0.0, false).unwrap();
+        assert_eq!(terms(&light), LightTerms::default(), "{lobe:?}");
+        let b = terms(&below);
+        assert!(
+            b.specular_transmission.max_channel() > 1e-2,
+            "{lobe:?}: {b:?}"
+        );
+    }
+}
