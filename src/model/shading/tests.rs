@@ -356,8 +356,8 @@ fn nothing_is_cut_without_a_normal_floor_weight_and_level() {
 }
 
 /// A light exactly in the tangent plane (N·L = 0) lies on neither side: it gives no diffuse,
-/// reflected or transmitted term, even where the transmission lobe is bright just below it
-/// (a constant Fst, which does not vanish at grazing as a dielectric's does). The viewer is
+/// reflected or transmitted term, even where the lobes are bright just above and below it
+/// (constant Fresnel terms, which do not vanish at grazing as a dielectric's do). The viewer is
 /// inside glass, the light grazing the air side along +x: the Phong-like lobe about the
 /// refracted ray is bright at 40° from N (inside the critical angle), the lobe about H' at 60°
 /// (where a facet can refract grazing light into V: −L·V > 1/1.5).
@@ -374,6 +374,10 @@ fn a_light_in_the_tangent_plane_lights_neither_side() {
         l: Vec3::new(1.0, 0.0, -1e-3).normalize(),
         ..light
     };
+    let above = LightSample {
+        l: Vec3::new(1.0, 0.0, 1e-3).normalize(),
+        ..light
+    };
     for (lobe, degrees) in [
         (TransmissionLobe::Phong, 40f32),
         (TransmissionLobe::HalfVector, 60.0),
@@ -382,7 +386,9 @@ fn a_light_in_the_tangent_plane_lights_neither_side() {
         let g = ShadingGeometry::facing(Vec3::new(-a.sin(), 0.0, a.cos()), Vec3::Z, 1.5, 1.0);
         let m = Material {
             kdr: 0.5,
+            fsr: Fresnel::Constant(Rgb::splat(0.5)),
             fst: Fresnel::Constant(Rgb::splat(0.5)),
+            n: 1.0,
             n_t: 1.0,
             transmission_lobe: lobe,
             ..Material::glass()
@@ -394,5 +400,37 @@ fn a_light_in_the_tangent_plane_lights_neither_side() {
             b.specular_transmission.max_channel() > 1e-2,
             "{lobe:?}: {b:?}"
         );
+        // The paper's separate terms, as the combined one.
+        let transmitted = |l| specular_transmission_from_lights(&m, &g, &[l]);
+        assert!(transmitted(light).is_black(), "{lobe:?}");
+        assert!(transmitted(below).max_channel() > 1e-2, "{lobe:?}");
+        let reflected = |l| specular_reflection_from_lights(&m, &g, &[l]);
+        assert!(reflected(light).is_black(), "{lobe:?}");
+        assert!(reflected(above).max_channel() > 1e-2, "{lobe:?}");
+    }
+}
+
+/// `power_or` leaves a lobe out exactly where n·(1 − x) is above `beyond` and at most 110
+/// (beyond 110 x^n is certainly 0 and the power says so itself): not at `beyond` itself, and
+/// at 110 itself. x = 1/2 makes n·(1 − x) = n/2 exact.
+#[test]
+fn a_lobe_is_left_out_above_its_beyond_and_up_to_110() {
+    use super::power::power_or;
+    const OUT: f32 = -1.0;
+    let beyond = 10.0 * std::f32::consts::LN_2;
+    for method in [PowerMethod::Powf, PowerMethod::Integer] {
+        let at = power_or(0.5, 2.0 * beyond, method, beyond, OUT);
+        assert_eq!(
+            at,
+            specular_power_with(0.5, 2.0 * beyond, method),
+            "{method:?}"
+        );
+        assert_eq!(
+            power_or(0.5, 2.0 * beyond.next_up(), method, beyond, OUT),
+            OUT
+        );
+        assert_eq!(power_or(0.5, 220.0, method, beyond, OUT), OUT, "{method:?}");
+        let past = power_or(0.5, 220f32.next_up(), method, beyond, OUT);
+        assert_eq!(past, specular_power_with(0.5, 220f32.next_up(), method));
     }
 }
