@@ -319,7 +319,7 @@ fn nothing_is_cut_without_a_normal_floor_weight_and_level() {
     };
     let faint = Material {
         ksr: 1e-40,
-        ..sharp.clone()
+        ..sharp
     };
     let g = ShadingGeometry::facing(Vec3::Z, Vec3::Z, 1.0, 1.5);
     let floor = 1.0 / 1_048_576.0;
