@@ -996,3 +996,32 @@ fn nan_and_infinite_inputs_to_the_fresnel_helpers() {
     // NaN F0 in Schlick: NaN.
     assert!(fresnel_schlick(0.5, f32::NAN).is_nan());
 }
+
+/// A conductor without absorption (κ = 0) is a dielectric: the complex formula with real η is
+/// the exact dielectric reflectance, on both sides of the interface (η below 1 reaches total
+/// internal reflection, where both give 1) and at every angle, to f32 rounding.
+#[test]
+fn a_conductor_without_absorption_is_the_dielectric() {
+    for eta in [
+        0.25f32,
+        0.5,
+        1.0 / 1.5,
+        0.9,
+        1.1,
+        1.33,
+        1.5,
+        2.42,
+        4.0,
+        20.0,
+    ] {
+        for i in 0..=1000 {
+            let c = i as f32 / 1000.0;
+            let want = fresnel_dielectric(c, 1.0, eta);
+            let got = fresnel_conductor(c, 1.0, eta, 0.0);
+            assert!(
+                (got - want).abs() <= 2e-5,
+                "η {eta}, cos {c}: conductor {got}, dielectric {want}"
+            );
+        }
+    }
+}
