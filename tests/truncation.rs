@@ -10,6 +10,9 @@
 //! `cargo test -p hall-tools --test truncation -- --nocapture` prints, per scene, the largest
 //! error, the largest bound and their looseness (docs/stability.md quotes them).
 
+mod common;
+
+use common::scenes::{FLOOR_EYE, lit_floor};
 use hall::bound::RadianceBound;
 use hall::reference::render::{Reference, Scene64};
 use hall::render::{Camera, Samples, render_pixel_bounded_into};
@@ -607,26 +610,15 @@ fn a_ray_over_its_target_cuts_the_rest_as_epsilon_does() {
 /// the bound is that share; without a budget both get their shadow ray.
 #[test]
 fn a_budget_cuts_a_light_whose_share_fits() {
-    use hall::shapes::{Plane, Shape, Sky, Surface};
-    use hall::{Light, Lights, Material, Materials, Rgb, Vec3};
-    let scene = ListScene {
-        shapes: vec![Shape::Plane(Plane {
-            point: Vec3::ZERO,
-            normal: Vec3::Y,
-            surface: Surface::Uniform(0),
-            extent: f32::INFINITY,
-        })],
-        solids: vec![],
-        materials: Materials::new(vec![Material::matte(Rgb::splat(0.5))]).unwrap(),
-        lights: Lights::new(vec![
+    use hall::{Light, Material, Rgb, Vec3};
+    let scene = lit_floor(
+        Material::matte(Rgb::splat(0.5)),
+        vec![
             Light::point(Vec3::new(0.0, 2.0, 0.0), Rgb::WHITE),
             Light::point(Vec3::new(1.0, 2.0, 0.0), Rgb::splat(1e-3)),
-        ])
-        .unwrap(),
-        ambient: Rgb::BLACK,
-        sky: Sky::uniform(Rgb::BLACK),
-    };
-    let (o, d) = (Vec3::new(0.0, 1.0, 0.0), -Vec3::Y);
+        ],
+    );
+    let (o, d) = (FLOOR_EYE, -Vec3::Y);
     let plain = Tracer::new(Settings::default()).unwrap();
     let b = plain.radiance_bound(&scene);
     let full = plain.trace_bounded(&scene, &b, o, d).unwrap();
@@ -662,35 +654,22 @@ fn a_budget_cuts_a_light_whose_share_fits() {
 /// is cut, the second gets its shadow ray.
 #[test]
 fn a_budget_spent_exactly_is_kept_and_not_exceeded() {
-    use hall::shapes::{Plane, Shape, Sky, Surface};
-    use hall::{Light, Lights, Material, Materials, Rgb, Vec3};
+    use hall::{Light, Material, Rgb, Vec3};
     let a = Light::point(Vec3::new(0.0, 2.0, 0.0), Rgb::WHITE);
     let b = Light::point(Vec3::new(1.0, 2.0, 0.0), Rgb::splat(0.5));
     let budgeted = |lights: Vec<Light>, error_budget: f32| {
-        let scene = ListScene {
-            shapes: vec![Shape::Plane(Plane {
-                point: Vec3::ZERO,
-                normal: Vec3::Y,
-                surface: Surface::Uniform(0),
-                extent: f32::INFINITY,
-            })],
-            solids: vec![],
-            materials: Materials::new(vec![Material {
-                kdr: 1e-9,
-                ..Material::matte(Rgb::WHITE)
-            }])
-            .unwrap(),
-            lights: Lights::new(lights).unwrap(),
-            ambient: Rgb::BLACK,
-            sky: Sky::uniform(Rgb::BLACK),
+        let m = Material {
+            kdr: 1e-9,
+            ..Material::matte(Rgb::WHITE)
         };
+        let scene = lit_floor(m, lights);
         let settings = Settings {
             error_budget,
             ..Settings::default()
         };
         let tracer = Tracer::new(settings).unwrap();
         let bound = tracer.radiance_bound(&scene);
-        let (o, d) = (Vec3::new(0.0, 1.0, 0.0), -Vec3::Y);
+        let (o, d) = (FLOOR_EYE, -Vec3::Y);
         tracer.trace_bounded(&scene, &bound, o, d).unwrap().counters
     };
     let alone = budgeted(vec![a], 1.0);

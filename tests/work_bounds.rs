@@ -5,7 +5,7 @@
 mod common;
 
 use common::c_host::{c_lights, c_materials};
-use common::scenes::{DefaultWalk, bits, lights};
+use common::scenes::{self, DefaultWalk, FLOOR_EYE, bits, lights};
 use hall::attenuation::Attenuation;
 use hall::record::RayTree;
 use hall::settings::MAX_DEPTH_CAP;
@@ -15,24 +15,15 @@ use hall::{Fresnel, Light, Lights, Material, Materials, Rgb, Settings, Tracer, V
 // ---------------------------------------------------------------------------------------------
 // The ray budget: never exceeded, shadow rays included.
 
-/// A floor of material `m` at y = 0 under `lights`, seen from above along −y from (0, 1, 0):
-/// the primary ray's node has no children when `m` neither reflects nor transmits.
+/// [`scenes::lit_floor`] with an ambient light and a grey sky, seen from [`FLOOR_EYE`] along
+/// −y: the primary ray's node has no children when `m` neither reflects nor transmits.
 fn lit_floor(m: Material, lights: Vec<Light>) -> ListScene {
     ListScene {
-        solids: Vec::new(),
-        shapes: vec![Shape::Plane(Plane::infinite(
-            Vec3::ZERO,
-            Vec3::Y,
-            Surface::Uniform(0),
-        ))],
-        materials: Materials::new(vec![m]).unwrap(),
-        lights: self::lights(lights),
         ambient: Rgb::splat(0.05),
         sky: Sky::uniform(Rgb::splat(0.5)),
+        ..scenes::lit_floor(m, lights)
     }
 }
-
-const FLOOR_EYE: Vec3 = Vec3::new(0.0, 1.0, 0.0);
 
 fn budget(b: u32) -> Tracer {
     Tracer::new(Settings {
@@ -578,20 +569,8 @@ fn a_rationed_node_shadows_exactly_its_brightest_lights() {
     let all: Vec<Light> = (0..10)
         .map(|i| Light::point(Vec3::new(0.0, 3.0, 0.0), intensity(i)))
         .collect();
-    let floor = |lights: Vec<Light>| ListScene {
-        shapes: vec![Shape::Plane(Plane {
-            point: Vec3::ZERO,
-            normal: Vec3::Y,
-            surface: Surface::Uniform(0),
-            extent: f32::INFINITY,
-        })],
-        solids: vec![],
-        materials: Materials::new(vec![Material::matte(Rgb::splat(0.5))]).unwrap(),
-        lights: Lights::new(lights).unwrap(),
-        ambient: Rgb::BLACK,
-        sky: Sky::uniform(Rgb::BLACK),
-    };
-    let (o, d) = (Vec3::new(0.0, 1.0, 0.0), -Vec3::Y);
+    let floor = |lights| scenes::lit_floor(Material::matte(Rgb::splat(0.5)), lights);
+    let (o, d) = (FLOOR_EYE, -Vec3::Y);
     let scene = floor(all.clone());
     for k in 1..10usize {
         let rationed = Tracer::new(Settings {

@@ -1,9 +1,9 @@
-//! Scenes and helpers the tree's test files share: spheres, light tables, a color's bits, a
-//! scene's geometry with the default occlusion walk, and [`scene_data_of`] for hosts around
-//! another scene.
+//! Scenes and helpers the tree's test files share: spheres, a lit floor, light tables, a
+//! color's bits, a scene's geometry with the default occlusion walk, and [`scene_data_of`] for
+//! hosts around another scene.
 
-use hall::shapes::{ListScene, Shape, Sphere, Surface};
-use hall::{Light, Lights, Rgb, Scene, Vec3};
+use hall::shapes::{ListScene, Plane, Shape, Sky, Sphere, Surface};
+use hall::{Light, Lights, Material, Materials, Rgb, Scene, Vec3};
 
 /// The four `Scene` methods a host around another scene passes through unchanged
 /// (`materials`, `lights`, `ambient` and `background`), answered by the field `$f` of `self`
@@ -36,6 +36,27 @@ pub fn glass_sphere(center: Vec3, radius: f32, m: u32) -> Shape {
         surface: Surface::Uniform(m),
     })
 }
+
+/// An infinite floor of material `m` at y = 0 under `lights` (valid), with no ambient light
+/// and a black sky: a ray from [`FLOOR_EYE`] along −y hits it at the origin, and its color is
+/// the lights' alone. Its node has no children when `m` neither reflects nor transmits.
+pub fn lit_floor(m: Material, lights: Vec<Light>) -> ListScene {
+    ListScene {
+        solids: Vec::new(),
+        shapes: vec![Shape::Plane(Plane::infinite(
+            Vec3::ZERO,
+            Vec3::Y,
+            Surface::Uniform(0),
+        ))],
+        materials: Materials::new(vec![m]).unwrap(),
+        lights: self::lights(lights),
+        ambient: Rgb::BLACK,
+        sky: Sky::uniform(Rgb::BLACK),
+    }
+}
+
+/// Where [`lit_floor`]'s camera ray starts: one unit above the floor's origin.
+pub const FLOOR_EYE: Vec3 = Vec3::new(0.0, 1.0, 0.0);
 
 /// The light table of `list` (valid lights).
 pub fn lights(list: Vec<Light>) -> Lights {

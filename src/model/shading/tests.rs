@@ -214,15 +214,48 @@ fn the_highlight_tail_shortcut_applies_exactly_where_its_bound_holds() {
     assert_eq!(negligible_beyond(&plastic, kf, 0.5, below), f32::INFINITY);
 }
 
-/// The reflected highlight of a material without a diffuse term is cut (the light left
-/// unshaded) as soon as its bound allows, and never before: with k·F at most ksr·max F
-/// (0.5 · 0.25 = 2⁻³, the product of both) and the floor 2⁻²⁰, the light is cut at every
-/// direction where ksr·max F·e^(−n(1 − N·H)) is below a tenth of the floor (the cut's own
-/// threshold is a quarter of it), and shaded wherever that bound is the floor or more.
-#[test]
-fn the_reflected_highlight_is_cut_as_soon_as_its_bound_allows() {
+/// Shades a light of intensity 1 at distance 1 from each direction of `ls` on `m` at `g`,
+/// with the floor 2⁻²⁰, where the lobe's bound is 2⁻³·e^(−n(1 − x(L))) (k·F at most 2⁻³):
+/// the light must be cut wherever that bound is below a tenth of the floor (the cut's own
+/// threshold is a quarter of it) and shaded wherever it is the floor or more, and each must
+/// happen over a hundred times.
+fn assert_cut_exactly_where_the_bound_allows(
+    m: &Material,
+    g: &ShadingGeometry,
+    n: f32,
+    ls: impl Iterator<Item = Vec3>,
+    x: impl Fn(Vec3) -> f32,
+) {
     use super::lights::light_terms_or_cut;
     use crate::light::LightSample;
+    let floor = 1.0 / 1_048_576.0;
+    let (mut cut, mut shaded) = (0, 0);
+    for l in ls {
+        let light = LightSample {
+            l,
+            distance: 1.0,
+            intensity: Rgb::WHITE,
+        };
+        let x = x(l);
+        let bound = 0.125 * (-f64::from(n) * (1.0 - f64::from(x))).exp();
+        let r = light_terms_or_cut(m, g, &light, PowerMethod::Powf, floor, false);
+        if bound < f64::from(floor) / 10.0 {
+            assert!(r.is_none(), "x {x}: bound {bound:e} not cut");
+            cut += 1;
+        } else if bound >= f64::from(floor) {
+            assert!(r.is_some(), "x {x}: bound {bound:e} cut");
+            shaded += 1;
+        }
+    }
+    assert!(cut > 100 && shaded > 100, "{cut} cut, {shaded} shaded");
+}
+
+/// The reflected highlight of a material without a diffuse term is cut (the light left
+/// unshaded) as soon as its bound allows, and never before: with k·F at most ksr·max F
+/// (0.5 · 0.25 = 2⁻³), the bound ksr·max F·e^(−n(1 − N·H)) over lights at angle 2θ from V = N
+/// (H at θ from N).
+#[test]
+fn the_reflected_highlight_is_cut_as_soon_as_its_bound_allows() {
     use crate::optics::half_vector;
     let m = Material {
         kdr: 0.0,
@@ -232,31 +265,12 @@ fn the_reflected_highlight_is_cut_as_soon_as_its_bound_allows() {
         specular_lobe: SpecularLobe::HalfVector,
         ..Material::mirror()
     };
-    let floor = 1.0 / 1_048_576.0;
-    let kf = 0.125f64;
     let g = ShadingGeometry::facing(Vec3::Z, Vec3::Z, 1.0, 1.5);
-    let (mut cut, mut shaded) = (0, 0);
-    for i in 1..2000 {
-        // H at θ from N: L at 2θ from V = N.
+    let ls = (1..2000).map(|i| {
         let two_theta = i as f32 * 2e-4;
-        let l = Vec3::new(two_theta.sin(), 0.0, two_theta.cos());
-        let light = LightSample {
-            l,
-            distance: 1.0,
-            intensity: Rgb::WHITE,
-        };
-        let x = g.n.dot(half_vector(g.v, l));
-        let bound = kf * (-f64::from(m.n) * (1.0 - f64::from(x))).exp();
-        let r = light_terms_or_cut(&m, &g, &light, PowerMethod::Powf, floor, false);
-        if bound < f64::from(floor) / 10.0 {
-            assert!(r.is_none(), "N·H {x}: bound {bound:e} not cut");
-            cut += 1;
-        } else if bound >= f64::from(floor) {
-            assert!(r.is_some(), "N·H {x}: bound {bound:e} cut");
-            shaded += 1;
-        }
-    }
-    assert!(cut > 100 && shaded > 100, "{cut} cut, {shaded} shaded");
+        Vec3::new(two_theta.sin(), 0.0, two_theta.cos())
+    });
+    assert_cut_exactly_where_the_bound_allows(&m, &g, m.n, ls, |l| g.n.dot(half_vector(g.v, l)));
 }
 
 /// The transmitted highlight is cut as soon as its bound kst·max F allows, and never before,
@@ -264,8 +278,6 @@ fn the_reflected_highlight_is_cut_as_soon_as_its_bound_allows() {
 /// t, seen straight down through glass (t = −N), for lights below at angle φ from t.
 #[test]
 fn the_transmitted_highlight_is_cut_as_soon_as_its_bound_allows() {
-    use super::lights::light_terms_or_cut;
-    use crate::light::LightSample;
     let m = Material {
         kdr: 0.0,
         ksr: 0.0,
@@ -275,31 +287,13 @@ fn the_transmitted_highlight_is_cut_as_soon_as_its_bound_allows() {
         transmission_lobe: TransmissionLobe::Phong,
         ..Material::glass()
     };
-    let floor = 1.0 / 1_048_576.0;
-    let kf = 0.125f64;
     let g = ShadingGeometry::facing(Vec3::Z, Vec3::Z, 1.0, 1.5);
     let t = crate::optics::refract(g.v, g.n, g.eta_v, g.eta_t).unwrap();
-    let (mut cut, mut shaded) = (0, 0);
-    for i in 1..2000 {
+    let ls = (1..2000).map(|i| {
         let phi = i as f32 * 1e-4;
-        let l = Vec3::new(phi.sin(), 0.0, -phi.cos());
-        let light = LightSample {
-            l,
-            distance: 1.0,
-            intensity: Rgb::WHITE,
-        };
-        let x = t.dot(l);
-        let bound = kf * (-f64::from(m.n_t) * (1.0 - f64::from(x))).exp();
-        let r = light_terms_or_cut(&m, &g, &light, PowerMethod::Powf, floor, false);
-        if bound < f64::from(floor) / 10.0 {
-            assert!(r.is_none(), "t·L {x}: bound {bound:e} not cut");
-            cut += 1;
-        } else if bound >= f64::from(floor) {
-            assert!(r.is_some(), "t·L {x}: bound {bound:e} cut");
-            shaded += 1;
-        }
-    }
-    assert!(cut > 100 && shaded > 100, "{cut} cut, {shaded} shaded");
+        Vec3::new(phi.sin(), 0.0, -phi.cos())
+    });
+    assert_cut_exactly_where_the_bound_allows(&m, &g, m.n_t, ls, |l| t.dot(l));
 }
 
 /// A highlight is cut only where its bound and the light's level are normal floats: with a
