@@ -98,6 +98,55 @@ fn bent_shading_normal_faces_the_viewer_and_is_continuous() {
     assert!(b.dot(v) > 0.0);
 }
 
+/// The tracer bends a shading normal exactly in the viewer's tangent plane (n·v = 0) too, as
+/// it bends those behind it: a floor seen straight down whose host gives the shading normal
+/// +x shades bit for bit as one whose host gives that normal already bent (which faces the
+/// viewer, so the tracer keeps it), under a light off to the side.
+#[test]
+fn a_shading_normal_in_the_viewers_tangent_plane_is_bent_toward_the_viewer() {
+    use hall::{Hit, Light, Lights, Material, Materials, Ray, Rgb};
+    struct Floor {
+        shading_normal: Vec3,
+        materials: Materials,
+        lights: Lights,
+    }
+    impl Scene for Floor {
+        fn intersect(&self, ray: &Ray) -> Option<Hit> {
+            (ray.kind == hall::RayKind::Primary).then(|| Hit {
+                shading_normal: self.shading_normal,
+                ..Hit::new(1.0, Vec3::ZERO, Vec3::Y, 0)
+            })
+        }
+        fn materials(&self) -> &Materials {
+            &self.materials
+        }
+        fn lights(&self) -> &Lights {
+            &self.lights
+        }
+    }
+    let floor = |shading_normal| Floor {
+        shading_normal,
+        materials: Materials::new(vec![Material::plastic(Rgb::splat(0.5))]).unwrap(),
+        lights: Lights::new(vec![Light::point(Vec3::new(2.0, 1.0, 0.0), Rgb::WHITE)]).unwrap(),
+    };
+    let (o, v) = (Vec3::Y, Vec3::Y);
+    let bent = hall::tracer::keep_on_viewer_side(Vec3::X, v).unwrap();
+    assert!(bent.dot(v) > 0.0 && bent != Vec3::X, "{bent}");
+    let trace = |n| {
+        Tracer::new(Settings::default())
+            .unwrap()
+            .trace(&floor(n), o, -v)
+            .unwrap()
+            .color
+    };
+    let (tangent, kept) = (trace(Vec3::X), trace(bent));
+    assert!(kept.max_channel() > 0.0, "{kept:?}");
+    assert_eq!(
+        [tangent.r, tangent.g, tangent.b].map(f32::to_bits),
+        [kept.r, kept.g, kept.b].map(f32::to_bits)
+    );
+}
+
 #[test]
 fn teapot_data_has_32_patches_over_306_points() {
     let (patches, points) = support::scene::parse_teapot(support::scene::TEAPOT);

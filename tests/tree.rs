@@ -235,6 +235,31 @@ fn a_child_whose_weight_underflows_to_zero_is_not_traced() {
     assert!(r.color.is_finite());
 }
 
+/// ε cuts a child whose weight is below it, not one at it: between facing mirrors that
+/// reflect exactly one half, the primary ray's reflection (weight 2⁻¹) is traced under ε = 2⁻¹
+/// and its own (2⁻²) cut; under the next float above 2⁻¹ the first reflection is cut.
+#[test]
+fn epsilon_cuts_a_weight_below_it_and_keeps_one_equal_to_it() {
+    let half = Material {
+        fsr: Fresnel::Constant(Rgb::splat(0.5)),
+        ..Material::mirror()
+    };
+    let scene = facing_mirrors(half, Lights::default());
+    let run = |epsilon: f32| {
+        let t = Tracer::new(Settings {
+            epsilon,
+            ..Settings::default()
+        })
+        .unwrap();
+        let r = t
+            .trace(&scene, Vec3::ZERO, Vec3::new(0.2, 0.0, 1.0))
+            .unwrap();
+        (r.counters.nodes, r.counters.cut_by_epsilon, r.counters.cut_weight)
+    };
+    assert_eq!(run(0.5), (2, 1, 0.25));
+    assert_eq!(run(0.5f32.next_up()), (1, 1, 0.5));
+}
+
 /// Half-reflecting, half-transmitting "glass" with a constant Fresnel `f` (kst = ksr = 1, no
 /// diffuse part, a broad highlight), index-matched to the air outside so that no ray is ever
 /// totally reflected: every node has both children.

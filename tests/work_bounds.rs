@@ -594,3 +594,53 @@ fn a_rationed_node_shadows_exactly_its_brightest_lights() {
         assert_eq!(rationed.counters.cut_by_budget, (10 - k) as u64, "k = {k}");
     }
 }
+
+/// Among lights that could add the same, a rationed node shadows the earlier ones of the
+/// list: on an open matte floor with a budget for two shadow rays, a red, a green, a white
+/// and a blue light straight above (the coloured three at half the white's intensity, so
+/// they tie in max_c(w·c)), the node shadows the white light and the red one, the first of
+/// the three that tie, and the color is that of the floor under those two alone.
+#[test]
+fn a_rationed_node_breaks_ties_in_list_order() {
+    let at = Vec3::new(0.0, 3.0, 0.0);
+    let [red, green, white, blue] = [
+        Rgb::new(0.5, 0.0, 0.0),
+        Rgb::new(0.0, 0.5, 0.0),
+        Rgb::WHITE,
+        Rgb::new(0.0, 0.0, 0.5),
+    ]
+    .map(|i| Light::point(at, i));
+    let m = Material::matte(Rgb::splat(0.5));
+    let rationed = budget(3)
+        .trace(&scenes::lit_floor(m, vec![red, green, white, blue]), FLOOR_EYE, -Vec3::Y)
+        .unwrap();
+    let want = budget(0)
+        .trace(&scenes::lit_floor(m, vec![red, white]), FLOOR_EYE, -Vec3::Y)
+        .unwrap();
+    assert_eq!(bits(rationed.color), bits(want.color));
+    let c = rationed.counters;
+    assert_eq!((c.shadow, c.cut_by_budget), (2, 2), "{c:?}");
+}
+
+/// The ranking reaches the top of the float range, where colors saturate: of a light whose
+/// contribution saturates at f32::MAX (f32::MAX with 1/r² at half a unit) and one whose
+/// contribution is the float just below it, a node that can afford one shadow ray shadows the
+/// former and cuts the latter, charging the cut bound that float, whichever comes first in
+/// the list.
+#[test]
+fn a_rationed_node_ranks_a_saturated_light_above_the_float_below_it() {
+    use hall::light::Falloff;
+    let below = f32::MAX.next_down();
+    let just_below = Light::point(Vec3::new(0.0, 3.0, 0.0), Rgb::splat(below));
+    let saturated = Light::Point {
+        position: Vec3::new(0.0, 0.5, 0.0),
+        intensity: Rgb::splat(f32::MAX),
+        falloff: Falloff::InverseSquare,
+    };
+    for list in [vec![just_below, saturated], vec![saturated, just_below]] {
+        let scene = scenes::lit_floor(Material::matte(Rgb::WHITE), list);
+        let c = budget(2).trace(&scene, FLOOR_EYE, -Vec3::Y).unwrap().counters;
+        assert_eq!((c.shadow, c.cut_by_budget), (1, 1), "{c:?}");
+        assert_eq!(c.cut_bound, f64::from(below), "{c:?}");
+    }
+}
