@@ -254,7 +254,11 @@ fn epsilon_cuts_a_weight_below_it_and_keeps_one_equal_to_it() {
         let r = t
             .trace(&scene, Vec3::ZERO, Vec3::new(0.2, 0.0, 1.0))
             .unwrap();
-        (r.counters.nodes, r.counters.cut_by_epsilon, r.counters.cut_weight)
+        (
+            r.counters.nodes,
+            r.counters.cut_by_epsilon,
+            r.counters.cut_weight,
+        )
     };
     assert_eq!(run(0.5), (2, 1, 0.25));
     assert_eq!(run(0.5f32.next_up()), (1, 1, 0.5));

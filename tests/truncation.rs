@@ -686,6 +686,83 @@ fn a_budget_spent_exactly_is_kept_and_not_exceeded() {
     assert_eq!(c.cut_bound, loss);
 }
 
+/// Once a ray is over its target, a light is cut exactly where the fixed light ε would cut
+/// it: where its weight max_c(w·c) / max_c(I) is below ε (2⁻²⁴), not where its loss is.
+/// On a white matte floor with a ray budget of one shadow ray and a target of 10⁻⁴, the
+/// brightest light takes the ray and the next, cut by the budget, puts the ray over its
+/// target (its loss is 10⁻³); of the lights after it, two of weight 10⁻⁹ (but a loss of 10⁻⁷,
+/// above ε: their intensity is 100) are cut by ε, and one of weight 10⁻⁶ and one of weight
+/// exactly ε meet the ray budget instead.
+#[test]
+fn a_ray_over_its_target_cuts_the_lights_the_light_epsilon_cuts() {
+    use hall::{Light, Material, Rgb, Vec3};
+    let eps = Settings::default().light_epsilon;
+    assert_eq!(eps, 2f32.powi(-24));
+    // A light grazing the floor, its direction 1 in x and `ny` in y: N·L = ny (to f32).
+    let grazing = |ny: f32, i: f32| Light::point(Vec3::new(1.0, ny, 0.0), Rgb::splat(i));
+    let lights = vec![
+        Light::point(Vec3::new(0.0, 2.0, 0.0), Rgb::WHITE),
+        grazing(1e-3, 1.0),
+        grazing(1e-9, 100.0),
+        grazing(1e-9, 100.0),
+        grazing(1e-6, 100.0),
+        grazing(eps, 1.0),
+    ];
+    let scene = lit_floor(Material::matte(Rgb::WHITE), lights);
+    let tracer = Tracer::new(Settings {
+        ray_budget: 2,
+        error_budget: 1e-4,
+        ..Settings::default()
+    })
+    .unwrap();
+    let bound = tracer.radiance_bound(&scene);
+    let c = tracer
+        .trace_bounded(&scene, &bound, FLOOR_EYE, -hall::Vec3::Y)
+        .unwrap()
+        .counters;
+    assert_eq!(
+        (c.shadow, c.cut_by_budget, c.cut_by_epsilon, c.over_budget),
+        (1, 3, 2, 1),
+        "{c:?}"
+    );
+}
+
+/// A light the shader leaves unshaded (a highlight far below the light ε over the path
+/// weight) counts as cut by the light ε with the light ε as its weight, and charges the bound
+/// ε·max_c(I); with an error budget no light is left unshaded, the budget decides: a target
+/// far below what the light adds gives it its shadow ray. A mirror floor with a sharp
+/// highlight (n = 1000), a light 36° off the mirror direction (n(1 − N·H) ≈ 49).
+#[test]
+fn a_light_left_unshaded_is_charged_the_light_epsilon_unless_a_budget_decides() {
+    use hall::{Light, Material, Rgb, Vec3};
+    let m = Material {
+        n: 1000.0,
+        ..Material::mirror()
+    };
+    let angle = 36f32.to_radians();
+    let at = 3.0 * Vec3::new(angle.sin(), angle.cos(), 0.0);
+    let intensity = Rgb::new(3.0, 2.0, 1.0);
+    let scene = lit_floor(m, vec![Light::point(at, intensity)]);
+    let trace = |settings: Settings| {
+        let tracer = Tracer::new(settings).unwrap();
+        let bound = tracer.radiance_bound(&scene);
+        tracer
+            .trace_bounded(&scene, &bound, FLOOR_EYE, -Vec3::Y)
+            .unwrap()
+            .counters
+    };
+    let eps = Settings::default().light_epsilon;
+    let c = trace(Settings::default());
+    assert_eq!((c.shadow, c.cut_by_epsilon), (0, 1), "{c:?}");
+    assert_eq!(c.cut_weight, f64::from(eps), "{c:?}");
+    assert_eq!(c.cut_bound, f64::from(eps) * 3.0, "{c:?}");
+    let c = trace(Settings {
+        error_budget: 1e-30,
+        ..Settings::default()
+    });
+    assert_eq!((c.shadow, c.cut_by_epsilon), (1, 0), "{c:?}");
+}
+
 /// A wrong allocation fails: with the radiance bound halved, the budget thinks the mirror's
 /// reflected rays (each worth 1) cost 0.5 and cuts them within a target of 0.6, and the
 /// error, 1, exceeds the bound it reports; with the true bound it traces them.

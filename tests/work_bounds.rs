@@ -612,7 +612,11 @@ fn a_rationed_node_breaks_ties_in_list_order() {
     .map(|i| Light::point(at, i));
     let m = Material::matte(Rgb::splat(0.5));
     let rationed = budget(3)
-        .trace(&scenes::lit_floor(m, vec![red, green, white, blue]), FLOOR_EYE, -Vec3::Y)
+        .trace(
+            &scenes::lit_floor(m, vec![red, green, white, blue]),
+            FLOOR_EYE,
+            -Vec3::Y,
+        )
         .unwrap();
     let want = budget(0)
         .trace(&scenes::lit_floor(m, vec![red, white]), FLOOR_EYE, -Vec3::Y)
@@ -639,7 +643,10 @@ fn a_rationed_node_ranks_a_saturated_light_above_the_float_below_it() {
     };
     for list in [vec![just_below, saturated], vec![saturated, just_below]] {
         let scene = scenes::lit_floor(Material::matte(Rgb::WHITE), list);
-        let c = budget(2).trace(&scene, FLOOR_EYE, -Vec3::Y).unwrap().counters;
+        let c = budget(2)
+            .trace(&scene, FLOOR_EYE, -Vec3::Y)
+            .unwrap()
+            .counters;
         assert_eq!((c.shadow, c.cut_by_budget), (1, 1), "{c:?}");
         assert_eq!(c.cut_bound, f64::from(below), "{c:?}");
     }
