@@ -633,6 +633,40 @@ fn a_scene_without_dispersion_is_the_same_for_every_band_count() {
     }
 }
 
+/// A dispersive material that no ray meets splits nothing: the glass scene with a dispersive
+/// glass added to its table (so the tracer knows the scene can disperse) traces every pixel
+/// as without it, bit for bit and ray for ray, at 7 bands: rays entering and leaving its
+/// non-dispersive glass stay RGB.
+#[test]
+fn a_dispersive_material_no_ray_meets_splits_nothing() {
+    let (plain, camera) = glass_scene(1.0);
+    let mut with_unused = plain.clone();
+    let list: Vec<Material> = plain.materials.as_slice().to_vec();
+    let dispersive = Material::glass().with_dispersion(Dispersion::N_BK7);
+    with_unused.materials = Materials::new([list, vec![dispersive]].concat()).unwrap();
+    let tracer = Tracer::new(settings(7)).unwrap();
+    for y in (0..48).step_by(3) {
+        for x in (0..64).step_by(3) {
+            let a = render_pixel(&tracer, &plain, &camera, (x, y), (64, 48), Samples::ONE);
+            let b = render_pixel(
+                &tracer,
+                &with_unused,
+                &camera,
+                (x, y),
+                (64, 48),
+                Samples::ONE,
+            );
+            assert_eq!(
+                a.color.to_array().map(f32::to_bits),
+                b.color.to_array().map(f32::to_bits),
+                "({x}, {y})"
+            );
+            assert_eq!(a.counters, b.counters, "({x}, {y})");
+            assert_eq!(b.counters.splits, 0);
+        }
+    }
+}
+
 #[test]
 fn too_many_bands_are_refused() {
     let e = Tracer::new(Settings {

@@ -686,15 +686,17 @@ fn a_budget_spent_exactly_is_kept_and_not_exceeded() {
     assert_eq!(c.cut_bound, loss);
 }
 
-/// Once a ray is over its target, a light is cut exactly where the fixed light ε would cut
-/// it: where its weight max_c(w·c) / max_c(I) is below ε (2⁻²⁴), not where its loss is.
-/// On a white matte floor with a ray budget of one shadow ray and a target of 10⁻⁴, the
-/// brightest light takes the ray and the next, cut by the budget, puts the ray over its
-/// target (its loss is 10⁻³); of the lights after it, two of weight 10⁻⁹ (but a loss of 10⁻⁷,
-/// above ε: their intensity is 100) are cut by ε, and one of weight 10⁻⁶ and one of weight
-/// exactly ε meet the ray budget instead.
+/// Once a ray is over its target, a light or a branch is cut exactly where the fixed light ε
+/// or ε would cut it: where its weight is below that, not where its loss is. On a white
+/// floor (diffuse, with a mirror part of reflectance exactly ¼ and a highlight too sharp to
+/// reach the grazing lights) under ε = ¼, with a ray budget of one shadow ray and a target of
+/// 10⁻⁴, the brightest light takes the ray and the next, cut by the budget, puts the ray over
+/// its target (its loss is 10⁻³); of the lights after it, two of weight max_c(w·c) / max_c(I)
+/// = 10⁻⁹ (but a loss of 10⁻⁷, above the light ε of 2⁻²⁴: their intensity is 100) are cut by
+/// the light ε, and one of weight 10⁻⁶ and one of weight exactly 2⁻²⁴ meet the ray budget
+/// instead, as does the reflection (weight exactly ε).
 #[test]
-fn a_ray_over_its_target_cuts_the_lights_the_light_epsilon_cuts() {
+fn a_ray_over_its_target_cuts_what_the_fixed_epsilons_cut() {
     use hall::{Light, Material, Rgb, Vec3};
     let eps = Settings::default().light_epsilon;
     assert_eq!(eps, 2f32.powi(-24));
@@ -708,10 +710,17 @@ fn a_ray_over_its_target_cuts_the_lights_the_light_epsilon_cuts() {
         grazing(1e-6, 100.0),
         grazing(eps, 1.0),
     ];
-    let scene = lit_floor(Material::matte(Rgb::WHITE), lights);
+    let m = Material {
+        ksr: 1.0,
+        fsr: hall::Fresnel::Constant(Rgb::splat(0.25)),
+        n: 1e4,
+        ..Material::matte(Rgb::WHITE)
+    };
+    let scene = lit_floor(m, lights);
     let tracer = Tracer::new(Settings {
         ray_budget: 2,
         error_budget: 1e-4,
+        epsilon: 0.25,
         ..Settings::default()
     })
     .unwrap();
@@ -722,7 +731,7 @@ fn a_ray_over_its_target_cuts_the_lights_the_light_epsilon_cuts() {
         .counters;
     assert_eq!(
         (c.shadow, c.cut_by_budget, c.cut_by_epsilon, c.over_budget),
-        (1, 3, 2, 1),
+        (1, 4, 2, 1),
         "{c:?}"
     );
 }
@@ -761,6 +770,39 @@ fn a_light_left_unshaded_is_charged_the_light_epsilon_unless_a_budget_decides() 
         ..Settings::default()
     });
     assert_eq!((c.shadow, c.cut_by_epsilon), (1, 0), "{c:?}");
+}
+
+/// Under a display-referred budget a cut branch's bottom still reaches the pixel (it is held
+/// back while the budget reads its target from the color, then added): a mirror floor under
+/// a blue sky, its reflection cut by the depth limit with `Bottom::Background`, gives the
+/// color of the same cut without a budget, bit for bit: the mirror's 0.9 of the sky.
+#[test]
+fn a_display_referred_budget_keeps_the_bottoms_of_cut_branches() {
+    use hall::shapes::Sky;
+    use hall::{Material, Rgb, Vec3};
+    let sky = Rgb::new(0.1, 0.2, 0.8);
+    let scene = ListScene {
+        sky: Sky::uniform(sky),
+        ..lit_floor(Material::mirror(), vec![])
+    };
+    let trace = |error_budget: f32| {
+        let tracer = Tracer::new(Settings {
+            error_budget,
+            error_unit: hall::ErrorUnit::Srgb8,
+            bottom: Bottom::Background,
+            max_depth: 0,
+            ..Settings::default()
+        })
+        .unwrap();
+        let bound = tracer.radiance_bound(&scene);
+        tracer
+            .trace_bounded(&scene, &bound, FLOOR_EYE, -Vec3::Y)
+            .unwrap()
+    };
+    let (budgeted, plain) = (trace(2.0), trace(0.0));
+    assert_eq!(budgeted.counters.cut_by_depth, 1);
+    assert_eq!(budgeted.color, plain.color);
+    assert_eq!(plain.color, sky * 0.9);
 }
 
 /// A wrong allocation fails: with the radiance bound halved, the budget thinks the mirror's
