@@ -1025,3 +1025,30 @@ fn a_conductor_without_absorption_is_the_dielectric() {
         }
     }
 }
+
+/// A relative index whose real part underflows to 0 (η/η_i below the smallest subnormal) is
+/// purely imaginary, and a purely imaginary index reflects everything (|r| = 1 for both
+/// polarizations): the conductor reflectance is then 1 exactly at every angle, with κ/η_i
+/// anywhere from a subnormal to 1e10 (and 0, where it underflows too).
+#[test]
+fn a_purely_imaginary_relative_index_reflects_everything() {
+    for (eta_i, eta, k) in [
+        (1e10f32, 1e-38f32, 1.0f32),
+        (1e30, 1e-20, 1e-3),
+        (1e20, 1e-30, 1e5),
+        (4.0, 1e-45, 1e-45),
+        (4.0, 1e-45, 1.0),
+        (4.0, 1e-45, 1e-44),
+        (1e10, 1e-38, 1e-38),
+    ] {
+        assert_eq!(eta / eta_i, 0.0);
+        for i in 0..=1000 {
+            let c = i as f32 / 1000.0;
+            assert_eq!(
+                fresnel_conductor(c, eta_i, eta, k),
+                1.0,
+                "η_i {eta_i}, η {eta}, κ {k}, cos {c}"
+            );
+        }
+    }
+}

@@ -163,8 +163,11 @@ pub fn fresnel_schlick_dielectric(cos_i: f32, eta_i: f32, eta_t: f32) -> f32 {
 /// to 1. Invalid input (`eta_i` or `eta` not positive and finite, `k` negative or not finite): 1.
 /// A relative index |η + iκ| above 1e18 (where f32 products of it overflow), or so small that
 /// sin²θ_t overflows: 1, the limit (for |η| > 1e18 the true value is within f32 resolution of 1
-/// for every cosine above about 1e9/|η|). An intermediate that overflows for finite input
-/// (a tiny relative index near grazing): 1. NaN `cos_i`: NaN.
+/// for every cosine above about 1e9/|η|). A relative η that underflows to 0 (`eta / eta_i`
+/// below the smallest subnormal): 1 exactly, what a purely imaginary index reflects (|r| = 1
+/// for both polarizations), where the formula would round to an ulp or two below it. An
+/// intermediate that overflows for finite input (a tiny relative index near grazing): 1. NaN
+/// `cos_i`: NaN.
 #[must_use]
 pub fn fresnel_conductor(cos_i: f32, eta_i: f32, eta: f32, k: f32) -> f32 {
     if !(valid_index(eta_i) && valid_index(eta) && k >= 0.0 && k.is_finite()) {
@@ -174,7 +177,7 @@ pub fn fresnel_conductor(cos_i: f32, eta_i: f32, eta: f32, k: f32) -> f32 {
     let c = cos_i.abs();
     let c = if c > 1.0 { 1.0 } else { c };
     let e = Complex::new(eta / eta_i, k / eta_i);
-    if !(e.re.hypot(e.im) <= 1e18) || (e.re == 0.0 && e.im == 0.0) {
+    if !(e.re.hypot(e.im) <= 1e18) || e.re == 0.0 {
         return if c.is_nan() { f32::NAN } else { 1.0 };
     }
     let sin2_i = (1.0 - c) * (1.0 + c);
