@@ -603,7 +603,6 @@ fn the_sample_pattern_of_the_most_samples_has_a_finite_weight_and_more_are_refus
 #[test]
 fn the_highlight_through_a_dispersive_surface_is_the_bands_sum() {
     use hall::shading::LightTerms;
-    use hall::shapes::Plane;
     use hall::spectral::{Bands, Dispersion};
     use hall::{Shader, ShadingGeometry};
     let m = Material {
@@ -611,18 +610,7 @@ fn the_highlight_through_a_dispersive_surface_is_the_bands_sum() {
         ..Material::glass().with_dispersion(Dispersion::N_BK7)
     };
     let light = Light::point(Vec3::new(0.6, -2.0, 0.0), Rgb::new(1.0, 0.9, 0.8));
-    let scene = ListScene {
-        solids: Vec::new(),
-        shapes: vec![Shape::Plane(Plane::infinite(
-            Vec3::ZERO,
-            Vec3::Y,
-            Surface::Uniform(0),
-        ))],
-        materials: Materials::new(vec![m]).unwrap(),
-        lights: Lights::new(vec![light]).unwrap(),
-        ambient: Rgb::BLACK,
-        sky: Sky::uniform(Rgb::BLACK),
-    };
+    let scene = common::scenes::lit_floor(m, vec![light]);
     let settings = Settings::default();
     let tracer = Tracer::new(settings).unwrap();
     let (o, d) = (Vec3::new(-1.0, 1.5, 0.0), Vec3::new(0.5, -0.75, 0.0));

@@ -12,7 +12,8 @@
 
 mod common;
 
-use common::scenes::{FLOOR_EYE, lit_floor};
+use common::host::ABOVE;
+use common::scenes::lit_floor;
 use hall::bound::RadianceBound;
 use hall::reference::render::{Reference, Scene64};
 use hall::render::{Camera, Samples, render_pixel_bounded_into};
@@ -618,7 +619,7 @@ fn a_budget_cuts_a_light_whose_share_fits() {
             Light::point(Vec3::new(1.0, 2.0, 0.0), Rgb::splat(1e-3)),
         ],
     );
-    let (o, d) = (FLOOR_EYE, -Vec3::Y);
+    let (o, d) = (ABOVE, -Vec3::Y);
     let plain = Tracer::new(Settings::default()).unwrap();
     let b = plain.radiance_bound(&scene);
     let full = plain.trace_bounded(&scene, &b, o, d).unwrap();
@@ -669,7 +670,7 @@ fn a_budget_spent_exactly_is_kept_and_not_exceeded() {
         };
         let tracer = Tracer::new(settings).unwrap();
         let bound = tracer.radiance_bound(&scene);
-        let (o, d) = (FLOOR_EYE, -Vec3::Y);
+        let (o, d) = (ABOVE, -Vec3::Y);
         tracer.trace_bounded(&scene, &bound, o, d).unwrap().counters
     };
     let alone = budgeted(vec![a], 1.0);
@@ -726,7 +727,7 @@ fn a_ray_over_its_target_cuts_what_the_fixed_epsilons_cut() {
     .unwrap();
     let bound = tracer.radiance_bound(&scene);
     let c = tracer
-        .trace_bounded(&scene, &bound, FLOOR_EYE, -hall::Vec3::Y)
+        .trace_bounded(&scene, &bound, ABOVE, -hall::Vec3::Y)
         .unwrap()
         .counters;
     assert_eq!(
@@ -756,7 +757,7 @@ fn a_light_left_unshaded_is_charged_the_light_epsilon_unless_a_budget_decides() 
         let tracer = Tracer::new(settings).unwrap();
         let bound = tracer.radiance_bound(&scene);
         tracer
-            .trace_bounded(&scene, &bound, FLOOR_EYE, -Vec3::Y)
+            .trace_bounded(&scene, &bound, ABOVE, -Vec3::Y)
             .unwrap()
             .counters
     };
@@ -796,7 +797,7 @@ fn a_display_referred_budget_keeps_the_bottoms_of_cut_branches() {
         .unwrap();
         let bound = tracer.radiance_bound(&scene);
         tracer
-            .trace_bounded(&scene, &bound, FLOOR_EYE, -Vec3::Y)
+            .trace_bounded(&scene, &bound, ABOVE, -Vec3::Y)
             .unwrap()
     };
     let (budgeted, plain) = (trace(2.0), trace(0.0));

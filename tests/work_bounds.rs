@@ -5,7 +5,8 @@
 mod common;
 
 use common::c_host::{c_lights, c_materials};
-use common::scenes::{self, DefaultWalk, FLOOR_EYE, bits, lights};
+use common::host::ABOVE;
+use common::scenes::{self, DefaultWalk, bits, lights};
 use hall::attenuation::Attenuation;
 use hall::record::RayTree;
 use hall::settings::MAX_DEPTH_CAP;
@@ -15,7 +16,7 @@ use hall::{Fresnel, Light, Lights, Material, Materials, Rgb, Settings, Tracer, V
 // ---------------------------------------------------------------------------------------------
 // The ray budget: never exceeded, shadow rays included.
 
-/// [`scenes::lit_floor`] with an ambient light and a grey sky, seen from [`FLOOR_EYE`] along
+/// [`scenes::lit_floor`] with an ambient light and a grey sky, seen from [`ABOVE`] along
 /// −y: the primary ray's node has no children when `m` neither reflects nor transmits.
 fn lit_floor(m: Material, lights: Vec<Light>) -> ListScene {
     ListScene {
@@ -60,17 +61,17 @@ fn a_budget_of_one_casts_the_primary_ray_alone() {
                 })
                 .collect();
             let scene = lit_floor(m, list);
-            let t = traced_three_ways(&budget(1), &scene, FLOOR_EYE, Vec3::NEG_Y);
+            let t = traced_three_ways(&budget(1), &scene, ABOVE, Vec3::NEG_Y);
             let c = t.counters;
             assert_eq!((c.rays(), c.primary, c.shadow), (1, 1, 0), "{n} lights");
             let child = u64::from(m.reflects());
             assert_eq!(c.cut_by_budget, n as u64 + child, "{n} lights");
             assert!(c.cut_weight > 0.0 && c.cut_weight.is_finite());
             let dark = lit_floor(m, vec![]);
-            let d = budget(1).trace(&dark, FLOOR_EYE, Vec3::NEG_Y).unwrap();
+            let d = budget(1).trace(&dark, ABOVE, Vec3::NEG_Y).unwrap();
             assert_eq!(bits(t.color), bits(d.color), "{n} lights");
             // Without a budget every light casts its shadow ray.
-            let all = budget(0).trace(&scene, FLOOR_EYE, Vec3::NEG_Y).unwrap();
+            let all = budget(0).trace(&scene, ABOVE, Vec3::NEG_Y).unwrap();
             assert_eq!(all.counters.shadow, n as u64);
             assert_eq!(all.counters.cut_by_budget, 0);
         }
@@ -102,8 +103,8 @@ fn a_node_short_of_budget_keeps_the_lights_that_add_the_most() {
             (5, &[0, 1, 2, 3, 4][..]),
         ] {
             let b = budget(1 + afford);
-            let t = traced_three_ways(&b, &scene, FLOOR_EYE, Vec3::NEG_Y);
-            let want = b.trace(&kept(idx), FLOOR_EYE, Vec3::NEG_Y).unwrap();
+            let t = traced_three_ways(&b, &scene, ABOVE, Vec3::NEG_Y);
+            let want = b.trace(&kept(idx), ABOVE, Vec3::NEG_Y).unwrap();
             assert_eq!(bits(t.color), bits(want.color), "{afford} shadow rays");
             let c = t.counters;
             assert_eq!(c.rays(), 1 + u64::from(afford));
@@ -124,9 +125,9 @@ fn a_node_short_of_budget_keeps_the_lights_that_add_the_most() {
     for (a, b) in [(red, green), (green, red)] {
         let m = Material::matte(Rgb::WHITE);
         let scene = lit_floor(m, vec![Light::point(at, a), Light::point(at, b)]);
-        let t = budget(2).trace(&scene, FLOOR_EYE, Vec3::NEG_Y).unwrap();
+        let t = budget(2).trace(&scene, ABOVE, Vec3::NEG_Y).unwrap();
         let first = lit_floor(m, vec![Light::point(at, a)]);
-        let want = budget(2).trace(&first, FLOOR_EYE, Vec3::NEG_Y).unwrap();
+        let want = budget(2).trace(&first, ABOVE, Vec3::NEG_Y).unwrap();
         assert_eq!(bits(t.color), bits(want.color), "{a:?} first");
         assert_eq!(t.counters.cut_by_budget, 1);
     }
@@ -570,7 +571,7 @@ fn a_rationed_node_shadows_exactly_its_brightest_lights() {
         .map(|i| Light::point(Vec3::new(0.0, 3.0, 0.0), intensity(i)))
         .collect();
     let floor = |lights| scenes::lit_floor(Material::matte(Rgb::splat(0.5)), lights);
-    let (o, d) = (FLOOR_EYE, -Vec3::Y);
+    let (o, d) = (ABOVE, -Vec3::Y);
     let scene = floor(all.clone());
     for k in 1..10usize {
         let rationed = Tracer::new(Settings {
@@ -614,12 +615,12 @@ fn a_rationed_node_breaks_ties_in_list_order() {
     let rationed = budget(3)
         .trace(
             &scenes::lit_floor(m, vec![red, green, white, blue]),
-            FLOOR_EYE,
+            ABOVE,
             -Vec3::Y,
         )
         .unwrap();
     let want = budget(0)
-        .trace(&scenes::lit_floor(m, vec![red, white]), FLOOR_EYE, -Vec3::Y)
+        .trace(&scenes::lit_floor(m, vec![red, white]), ABOVE, -Vec3::Y)
         .unwrap();
     assert_eq!(bits(rationed.color), bits(want.color));
     let c = rationed.counters;
@@ -643,10 +644,7 @@ fn a_rationed_node_ranks_a_saturated_light_above_the_float_below_it() {
     };
     for list in [vec![just_below, saturated], vec![saturated, just_below]] {
         let scene = scenes::lit_floor(Material::matte(Rgb::WHITE), list);
-        let c = budget(2)
-            .trace(&scene, FLOOR_EYE, -Vec3::Y)
-            .unwrap()
-            .counters;
+        let c = budget(2).trace(&scene, ABOVE, -Vec3::Y).unwrap().counters;
         assert_eq!((c.shadow, c.cut_by_budget), (1, 1), "{c:?}");
         assert_eq!(c.cut_bound, f64::from(below), "{c:?}");
     }

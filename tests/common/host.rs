@@ -7,7 +7,7 @@ use core::cell::{Cell, RefCell};
 use glam::DVec3;
 use hall::offset::{MAX_COORDINATE, in_range};
 use hall::scene::occlusion_by_closest_hit;
-use hall::shapes::{ListScene, Plane, Shape, Sky, Sphere, Surface};
+use hall::shapes::{ListScene, Shape, Sky, Sphere, Surface};
 use hall::{
     Attenuation, Hit, Light, Lights, Material, Materials, Offset, Problem, Ray, RayKind, Rgb,
     Scene, Settings, Tracer, Vec3,
@@ -215,23 +215,16 @@ impl Scene for Probe {
     }
 }
 
-/// An infinite floor y = 0 of one matte material.
+/// An infinite floor y = 0 of one matte material ([`super::scenes::lit_floor`] with an
+/// ambient light).
 pub fn floor_scene(fdr: Rgb, kdr: f32, lights: Vec<Light>, ambient: Rgb) -> ListScene {
+    let m = Material {
+        kdr,
+        ..Material::matte(fdr)
+    };
     ListScene {
-        solids: Vec::new(),
-        shapes: vec![Shape::Plane(Plane::infinite(
-            Vec3::ZERO,
-            Vec3::Y,
-            Surface::Uniform(0),
-        ))],
-        materials: Materials::new(vec![Material {
-            kdr,
-            ..Material::matte(fdr)
-        }])
-        .expect("valid material"),
-        lights: Lights::new(lights).expect("valid lights"),
         ambient,
-        sky: Sky::uniform(Rgb::BLACK),
+        ..super::scenes::lit_floor(m, lights)
     }
 }
 

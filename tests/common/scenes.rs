@@ -38,7 +38,7 @@ pub fn glass_sphere(center: Vec3, radius: f32, m: u32) -> Shape {
 }
 
 /// An infinite floor of material `m` at y = 0 under `lights` (valid), with no ambient light
-/// and a black sky: a ray from [`FLOOR_EYE`] along −y hits it at the origin, and its color is
+/// and a black sky: a ray from [`super::host::ABOVE`] along −y hits it at the origin, and its color is
 /// the lights' alone. Its node has no children when `m` neither reflects nor transmits.
 pub fn lit_floor(m: Material, lights: Vec<Light>) -> ListScene {
     ListScene {
@@ -54,9 +54,6 @@ pub fn lit_floor(m: Material, lights: Vec<Light>) -> ListScene {
         sky: Sky::uniform(Rgb::BLACK),
     }
 }
-
-/// Where [`lit_floor`]'s camera ray starts: one unit above the floor's origin.
-pub const FLOOR_EYE: Vec3 = Vec3::new(0.0, 1.0, 0.0);
 
 /// The light table of `list` (valid lights).
 pub fn lights(list: Vec<Light>) -> Lights {

@@ -250,6 +250,19 @@ fn assert_cut_exactly_where_the_bound_allows(
     assert!(cut > 100 && shaded > 100, "{cut} cut, {shaded} shaded");
 }
 
+/// A highlight alone (no diffuse part): ksr = 0.5, a constant Fsr of 0.25 (k·F at most 2⁻³)
+/// and a sharp half-vector lobe, n = 2000.
+fn sharp_highlight() -> Material {
+    Material {
+        kdr: 0.0,
+        ksr: 0.5,
+        fsr: Fresnel::Constant(Rgb::splat(0.25)),
+        n: 2000.0,
+        specular_lobe: SpecularLobe::HalfVector,
+        ..Material::mirror()
+    }
+}
+
 /// The reflected highlight of a material without a diffuse term is cut (the light left
 /// unshaded) as soon as its bound allows, and never before: with k·F at most ksr·max F
 /// (0.5 · 0.25 = 2⁻³), the bound ksr·max F·e^(−n(1 − N·H)) over lights at angle 2θ from V = N
@@ -257,14 +270,7 @@ fn assert_cut_exactly_where_the_bound_allows(
 #[test]
 fn the_reflected_highlight_is_cut_as_soon_as_its_bound_allows() {
     use crate::optics::half_vector;
-    let m = Material {
-        kdr: 0.0,
-        ksr: 0.5,
-        fsr: Fresnel::Constant(Rgb::splat(0.25)),
-        n: 2000.0,
-        specular_lobe: SpecularLobe::HalfVector,
-        ..Material::mirror()
-    };
+    let m = sharp_highlight();
     let g = ShadingGeometry::facing(Vec3::Z, Vec3::Z, 1.0, 1.5);
     let ls = (1..2000).map(|i| {
         let two_theta = i as f32 * 2e-4;
@@ -303,14 +309,7 @@ fn the_transmitted_highlight_is_cut_as_soon_as_its_bound_allows() {
 fn nothing_is_cut_without_a_normal_floor_weight_and_level() {
     use super::lights::light_terms_or_cut;
     use crate::light::LightSample;
-    let sharp = Material {
-        kdr: 0.0,
-        ksr: 0.5,
-        fsr: Fresnel::Constant(Rgb::splat(0.25)),
-        n: 2000.0,
-        specular_lobe: SpecularLobe::HalfVector,
-        ..Material::mirror()
-    };
+    let sharp = sharp_highlight();
     let faint = Material {
         ksr: 1e-40,
         ..sharp
