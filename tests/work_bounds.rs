@@ -120,16 +120,31 @@ fn a_node_short_of_budget_keeps_the_lights_that_add_the_most() {
         assert!((three - 3.0 * one).abs() <= 1e-6 * three, "{cut_weight:?}");
         assert_eq!(cut_weight[5] > 0.0, m.reflects());
     }
-    // Ties go to the earlier light: a red and a green light of the same largest channel.
-    let (red, green) = (Rgb::new(0.5, 0.0, 0.0), Rgb::new(0.0, 0.5, 0.0));
-    for (a, b) in [(red, green), (green, red)] {
+    // Ties go to the earlier light: red, green and blue lights of the same largest channel,
+    // alone (one shadow ray for two) and before a white light that outranks them (two for
+    // four: the white one and the first of the three that tie).
+    let [red, green, white, blue] = [
+        Rgb::new(0.5, 0.0, 0.0),
+        Rgb::new(0.0, 0.5, 0.0),
+        Rgb::WHITE,
+        Rgb::new(0.0, 0.0, 0.5),
+    ]
+    .map(|i| Light::point(at, i));
+    for (afford, list, kept) in [
+        (1, vec![red, green], vec![red]),
+        (1, vec![green, red], vec![green]),
+        (2, vec![red, green, white, blue], vec![red, white]),
+    ] {
         let m = Material::matte(Rgb::WHITE);
-        let scene = lit_floor(m, vec![Light::point(at, a), Light::point(at, b)]);
-        let t = budget(2).trace(&scene, ABOVE, Vec3::NEG_Y).unwrap();
-        let first = lit_floor(m, vec![Light::point(at, a)]);
-        let want = budget(2).trace(&first, ABOVE, Vec3::NEG_Y).unwrap();
-        assert_eq!(bits(t.color), bits(want.color), "{a:?} first");
-        assert_eq!(t.counters.cut_by_budget, 1);
+        let cut = (list.len() - kept.len()) as u64;
+        let t = budget(1 + afford).trace(&lit_floor(m, list), ABOVE, Vec3::NEG_Y);
+        let want = budget(1 + afford).trace(&lit_floor(m, kept), ABOVE, Vec3::NEG_Y);
+        let (t, want) = (t.unwrap(), want.unwrap());
+        assert_eq!(bits(t.color), bits(want.color), "{afford} shadow rays");
+        assert_eq!(
+            (t.counters.shadow, t.counters.cut_by_budget),
+            (u64::from(afford), cut)
+        );
     }
 }
 
@@ -594,37 +609,6 @@ fn a_rationed_node_shadows_exactly_its_brightest_lights() {
         assert_eq!(rationed.counters.shadow, k as u64, "k = {k}");
         assert_eq!(rationed.counters.cut_by_budget, (10 - k) as u64, "k = {k}");
     }
-}
-
-/// Among lights that could add the same, a rationed node shadows the earlier ones of the
-/// list: on an open matte floor with a budget for two shadow rays, a red, a green, a white
-/// and a blue light straight above (the coloured three at half the white's intensity, so
-/// they tie in max_c(w·c)), the node shadows the white light and the red one, the first of
-/// the three that tie, and the color is that of the floor under those two alone.
-#[test]
-fn a_rationed_node_breaks_ties_in_list_order() {
-    let at = Vec3::new(0.0, 3.0, 0.0);
-    let [red, green, white, blue] = [
-        Rgb::new(0.5, 0.0, 0.0),
-        Rgb::new(0.0, 0.5, 0.0),
-        Rgb::WHITE,
-        Rgb::new(0.0, 0.0, 0.5),
-    ]
-    .map(|i| Light::point(at, i));
-    let m = Material::matte(Rgb::splat(0.5));
-    let rationed = budget(3)
-        .trace(
-            &scenes::lit_floor(m, vec![red, green, white, blue]),
-            ABOVE,
-            -Vec3::Y,
-        )
-        .unwrap();
-    let want = budget(0)
-        .trace(&scenes::lit_floor(m, vec![red, white]), ABOVE, -Vec3::Y)
-        .unwrap();
-    assert_eq!(bits(rationed.color), bits(want.color));
-    let c = rationed.counters;
-    assert_eq!((c.shadow, c.cut_by_budget), (2, 2), "{c:?}");
 }
 
 /// The ranking reaches the top of the float range, where colors saturate: of a light whose
