@@ -38,8 +38,9 @@ pub fn glass_sphere(center: Vec3, radius: f32, m: u32) -> Shape {
 }
 
 /// An infinite floor of material `m` at y = 0 under `lights` (valid), with no ambient light
-/// and a black sky: a ray from [`super::host::ABOVE`] along −y hits it at the origin, and its color is
-/// the lights' alone. Its node has no children when `m` neither reflects nor transmits.
+/// and a black sky: a ray from [`super::host::ABOVE`] along −y hits it at the origin, and its
+/// color is the lights' alone. Its node has no children when `m` neither reflects nor
+/// transmits.
 pub fn lit_floor(m: Material, lights: Vec<Light>) -> ListScene {
     ListScene {
         solids: Vec::new(),

@@ -215,14 +215,14 @@ fn the_highlight_tail_shortcut_applies_exactly_where_its_bound_holds() {
 }
 
 /// Shades a light of intensity 1 at distance 1 from each direction of `ls` on `m` at `g`,
-/// with the floor 2⁻²⁰, where the lobe's bound is 2⁻³·e^(−n(1 − x(L))) (k·F at most 2⁻³):
-/// the light must be cut wherever that bound is below a tenth of the floor (the cut's own
-/// threshold is a quarter of it) and shaded wherever it is the floor or more, and each must
-/// happen over a hundred times.
+/// with the floor 2⁻²⁰, where the lobe's bound is `kf`·e^(−n(1 − x(L))) (`kf` the lobe's k
+/// times its largest F, `n` its exponent): the light must be cut wherever that bound is below
+/// a tenth of the floor (the cut's own threshold is a quarter of it) and shaded wherever it is
+/// the floor or more, and each must happen over a hundred times.
 fn assert_cut_exactly_where_the_bound_allows(
     m: &Material,
     g: &ShadingGeometry,
-    n: f32,
+    (kf, n): (f64, f32),
     ls: impl Iterator<Item = Vec3>,
     x: impl Fn(Vec3) -> f32,
 ) {
@@ -237,7 +237,7 @@ fn assert_cut_exactly_where_the_bound_allows(
             intensity: Rgb::WHITE,
         };
         let x = x(l);
-        let bound = 0.125 * (-f64::from(n) * (1.0 - f64::from(x))).exp();
+        let bound = kf * (-f64::from(n) * (1.0 - f64::from(x))).exp();
         let r = light_terms_or_cut(m, g, &light, PowerMethod::Powf, floor, false);
         if bound < f64::from(floor) / 10.0 {
             assert!(r.is_none(), "x {x}: bound {bound:e} not cut");
@@ -276,7 +276,8 @@ fn the_reflected_highlight_is_cut_as_soon_as_its_bound_allows() {
         let two_theta = i as f32 * 2e-4;
         Vec3::new(two_theta.sin(), 0.0, two_theta.cos())
     });
-    assert_cut_exactly_where_the_bound_allows(&m, &g, m.n, ls, |l| g.n.dot(half_vector(g.v, l)));
+    let lobe = (f64::from(m.ksr) * 0.25, m.n); // ksr · the constant Fsr
+    assert_cut_exactly_where_the_bound_allows(&m, &g, lobe, ls, |l| g.n.dot(half_vector(g.v, l)));
 }
 
 /// The transmitted highlight is cut as soon as its bound kst·max F allows, and never before,
@@ -299,7 +300,8 @@ fn the_transmitted_highlight_is_cut_as_soon_as_its_bound_allows() {
         let phi = i as f32 * 1e-4;
         Vec3::new(phi.sin(), 0.0, -phi.cos())
     });
-    assert_cut_exactly_where_the_bound_allows(&m, &g, m.n_t, ls, |l| t.dot(l));
+    let lobe = (f64::from(m.kst) * 0.25, m.n_t); // kst · the constant Fst
+    assert_cut_exactly_where_the_bound_allows(&m, &g, lobe, ls, |l| t.dot(l));
 }
 
 /// A highlight is cut only where its bound and the light's level are normal floats: with a
