@@ -605,6 +605,16 @@ fn a_ray_over_its_target_cuts_the_rest_as_epsilon_does() {
     );
 }
 
+/// Traces `scene` (a [`lit_floor`]) from [`ABOVE`] straight down with `settings`, bounded by
+/// the radiance bound the tracer computes for it.
+fn down_from_above(settings: Settings, scene: &ListScene) -> hall::Trace {
+    let tracer = Tracer::new(settings).unwrap();
+    let bound = tracer.radiance_bound(scene);
+    tracer
+        .trace_bounded(scene, &bound, ABOVE, -hall::Vec3::Y)
+        .unwrap()
+}
+
 /// The budget decides which lights get a shadow ray, not the light ε: on a matte floor under a
 /// bright light and a dim one (weight 10⁻³ at the hit, far above the default light ε of 2⁻²⁴),
 /// a budget of 10⁻² cuts the dim light (its exact share fits) and shadows the bright one, and
@@ -663,15 +673,11 @@ fn a_budget_spent_exactly_is_kept_and_not_exceeded() {
             kdr: 1e-9,
             ..Material::matte(Rgb::WHITE)
         };
-        let scene = lit_floor(m, lights);
         let settings = Settings {
             error_budget,
             ..Settings::default()
         };
-        let tracer = Tracer::new(settings).unwrap();
-        let bound = tracer.radiance_bound(&scene);
-        let (o, d) = (ABOVE, -Vec3::Y);
-        tracer.trace_bounded(&scene, &bound, o, d).unwrap().counters
+        down_from_above(settings, &lit_floor(m, lights)).counters
     };
     let alone = budgeted(vec![a], 1.0);
     assert_eq!((alone.cut_by_epsilon, alone.shadow), (1, 0), "{alone:?}");
@@ -717,19 +723,13 @@ fn a_ray_over_its_target_cuts_what_the_fixed_epsilons_cut() {
         n: 1e4,
         ..Material::matte(Rgb::WHITE)
     };
-    let scene = lit_floor(m, lights);
-    let tracer = Tracer::new(Settings {
+    let settings = Settings {
         ray_budget: 2,
         error_budget: 1e-4,
         epsilon: 0.25,
         ..Settings::default()
-    })
-    .unwrap();
-    let bound = tracer.radiance_bound(&scene);
-    let c = tracer
-        .trace_bounded(&scene, &bound, ABOVE, -hall::Vec3::Y)
-        .unwrap()
-        .counters;
+    };
+    let c = down_from_above(settings, &lit_floor(m, lights)).counters;
     assert_eq!(
         (c.shadow, c.cut_by_budget, c.cut_by_epsilon, c.over_budget),
         (1, 4, 2, 1),
@@ -753,14 +753,7 @@ fn a_light_left_unshaded_is_charged_the_light_epsilon_unless_a_budget_decides() 
     let at = 3.0 * Vec3::new(angle.sin(), angle.cos(), 0.0);
     let intensity = Rgb::new(3.0, 2.0, 1.0);
     let scene = lit_floor(m, vec![Light::point(at, intensity)]);
-    let trace = |settings: Settings| {
-        let tracer = Tracer::new(settings).unwrap();
-        let bound = tracer.radiance_bound(&scene);
-        tracer
-            .trace_bounded(&scene, &bound, ABOVE, -Vec3::Y)
-            .unwrap()
-            .counters
-    };
+    let trace = |settings| down_from_above(settings, &scene).counters;
     let eps = Settings::default().light_epsilon;
     let c = trace(Settings::default());
     assert_eq!((c.shadow, c.cut_by_epsilon), (0, 1), "{c:?}");
@@ -780,25 +773,21 @@ fn a_light_left_unshaded_is_charged_the_light_epsilon_unless_a_budget_decides() 
 #[test]
 fn a_display_referred_budget_keeps_the_bottoms_of_cut_branches() {
     use hall::shapes::Sky;
-    use hall::{Material, Rgb, Vec3};
+    use hall::{Material, Rgb};
     let sky = Rgb::new(0.1, 0.2, 0.8);
     let scene = ListScene {
         sky: Sky::uniform(sky),
         ..lit_floor(Material::mirror(), vec![])
     };
-    let trace = |error_budget: f32| {
-        let tracer = Tracer::new(Settings {
+    let trace = |error_budget| {
+        let settings = Settings {
             error_budget,
             error_unit: hall::ErrorUnit::Srgb8,
             bottom: Bottom::Background,
             max_depth: 0,
             ..Settings::default()
-        })
-        .unwrap();
-        let bound = tracer.radiance_bound(&scene);
-        tracer
-            .trace_bounded(&scene, &bound, ABOVE, -Vec3::Y)
-            .unwrap()
+        };
+        down_from_above(settings, &scene)
     };
     let (budgeted, plain) = (trace(2.0), trace(0.0));
     assert_eq!(budgeted.counters.cut_by_depth, 1);
